@@ -1,0 +1,80 @@
+#pragma once
+/// @file
+/// Rigid-body algorithms over (RobotModel, RobotData): free functions, no allocation, results in
+/// the workspace. Conventions (frames, leg order, generalized velocity) are in robot_model.h.
+/// Real-time safe: none of these allocates, locks or throws; sizes are fixed at compile time.
+
+#include "model/robot_model.h"
+
+namespace surefoot::model {
+
+/// Configuration of the floating-base robot: base pose in W and the 12 joint angles.
+struct Configuration {
+  Isometry3 X_WB = Isometry3::Identity();
+  Vector12 q = Vector12::Zero();
+};
+
+/// Standard gravity in W, m/s^2.
+inline const Vector3 kGravity_W{0.0, 0.0, -9.81};
+
+/// Forward kinematics of every body and foot: writes X_WBody, X_BBody, p_WF, p_BF.
+void CalcForwardKinematics(const RobotModel& model, const Configuration& config, RobotData* data);
+
+/// Foot Jacobians; requires CalcForwardKinematics on the same configuration. Writes J_BF_leg
+/// (3x3 per leg, in B) and J_WF (3x18, floating base, w.r.t. v as in robot_model.h).
+void CalcFootJacobians(const RobotModel& model, const Configuration& config, RobotData* data);
+
+/// Joint-space inertia M(q) by the composite-rigid-body algorithm; writes data->M (18x18).
+void CalcMassMatrix(const RobotModel& model, const Configuration& config, RobotData* data);
+
+/// Inverse dynamics by RNEA: tau = M(q) vdot + h(q, v), gravity `g_W` included; writes data->tau
+/// and returns it. The first six entries are the base wrench (force; torque) in B.
+const Vector18& CalcInverseDynamics(const RobotModel& model, const Configuration& config,
+                                    const Vector18& v, const Vector18& vdot, const Vector3& g_W,
+                                    RobotData* data);
+
+/// Nonlinear effects h(q, v, g) = Coriolis, centrifugal and gravity forces (RNEA with vdot = 0).
+const Vector18& CalcNonlinearEffects(const RobotModel& model, const Configuration& config,
+                                     const Vector18& v, const Vector3& g_W, RobotData* data);
+
+/// The bias torques h_i(q, qd, g) of one leg's three joints, as the paper's contact-force estimate
+/// f_i = -(J_i^T)^-1 (tau_i - h_i) needs them: the leg's rows of CalcNonlinearEffects.
+Vector3 CalcLegBiasTorques(const RobotModel& model, const Configuration& config, const Vector18& v,
+                           const Vector3& g_W, int leg, RobotData* data);
+
+/// Total centre of mass in W; writes data->p_WCm. Requires CalcForwardKinematics.
+const Vector3& CalcCenterOfMass(const RobotModel& model, RobotData* data);
+
+/// Centroidal momentum matrix A_G (6x18): h_G = A_G v, linear momentum then angular momentum about
+/// the total CoM, both in W. Requires CalcForwardKinematics; also writes p_WCm.
+const Matrix6x18& CalcCentroidalMomentumMatrix(const RobotModel& model, const Configuration& config,
+                                               RobotData* data);
+
+/// Kinetic energy 1/2 v^T M v summed over the bodies (an independent check of CRBA).
+double CalcKineticEnergy(const RobotModel& model, const Configuration& config, const Vector18& v,
+                         RobotData* data);
+
+// ---- single-leg kinematics in the base frame (cheap, used by MPC, estimation and IK) ----
+
+/// Foot centre of `leg` in B for the leg's joint angles q_leg = (hip, thigh, calf).
+Vector3 CalcLegFootPosition(const RobotModel& model, int leg, const Vector3& q_leg);
+/// d p_BF / d q_leg, 3x3, in B.
+Matrix3 CalcLegJacobian(const RobotModel& model, int leg, const Vector3& q_leg);
+
+enum class IkStatus : std::uint8_t {
+  kOk = 0,
+  kOutOfReach,     ///< farther than the fully stretched leg or closer than the folded one
+  kJointLimit,     ///< reachable only outside the joint limits (the solution is clamped)
+};
+
+/// Analytic 3-DoF inverse kinematics of `leg` for a foot target p_BF in B, knee-backward branch
+/// (calf angle negative, as on the Aliengo). Writes the angles to *q_leg: the exact solution when
+/// kOk; the closest reachable/limited pose otherwise, so a caller may still use it with care.
+IkStatus SolveLegInverseKinematics(const RobotModel& model, int leg, const Vector3& p_BF,
+                                   Vector3* q_leg);
+
+/// Nominal standing joint angles (hip, thigh, calf) = (0, 0.67, -1.3) for every leg (Unitree's
+/// stand pose; PARAMETERS.md section 7).
+Vector12 NominalStanceJoints();
+
+}  // namespace surefoot::model

@@ -1,0 +1,157 @@
+#pragma once
+/// @file
+/// The Aliengo's rigid-body model, loaded once from a URDF (urdfdom), and the workspace that the
+/// algorithms in model/algorithms.h write into (the Model/Data split of Pinocchio).
+///
+/// Conventions used everywhere in Surefoot:
+/// - Leg order FR, FL, RR, RL (index 0..3), the order of Unitree's SDK motor arrays; joints per leg
+///   hip (ab/ad, x axis), thigh (y axis), calf (knee, y axis). Joint index = 3 * leg + joint.
+/// - Frames: W world (z up), B base (= URDF `trunk`, x forward, y left, z up), F foot centre.
+///   `p_WF` is the position of F in W, `X_WB` the pose of B in W, `R_WB` its rotation.
+/// - Generalized velocity v in R^18 = (v_B, w_B, qd): the base's linear velocity of its origin and
+///   its angular velocity, both expressed in B (Pinocchio's free-flyer convention), then the 12
+///   joint rates. Generalized forces are dual to v (a base wrench in B, then joint torques).
+/// - SI units throughout.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace surefoot::model {
+
+inline constexpr int kNumLegs = 4;
+inline constexpr int kJointsPerLeg = 3;
+inline constexpr int kNumJoints = kNumLegs * kJointsPerLeg;  // 12
+inline constexpr int kNumDofs = 6 + kNumJoints;              // 18, floating base first
+/// Bodies of the dynamic tree after fixed links (rotors, foot, IMU) are merged into their parents:
+/// 0 = base, then per leg hip, thigh, calf at 1 + 3 * leg + joint.
+inline constexpr int kNumBodies = 1 + kNumJoints;  // 13
+
+enum class Leg : std::uint8_t { kFR = 0, kFL = 1, kRR = 2, kRL = 3 };
+enum class LegJoint : std::uint8_t { kHip = 0, kThigh = 1, kCalf = 2 };
+
+/// "FR", "FL", "RR", "RL".
+std::string_view LegName(int leg);
+/// "FR_hip_joint" ... "RL_calf_joint", the URDF names, in Surefoot's joint order.
+std::string_view JointName(int joint);
+constexpr int JointIndex(int leg, int joint_in_leg) { return kJointsPerLeg * leg + joint_in_leg; }
+constexpr int BodyIndex(int leg, int joint_in_leg) { return 1 + JointIndex(leg, joint_in_leg); }
+
+using Vector3 = Eigen::Vector3d;
+using Matrix3 = Eigen::Matrix3d;
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Vector12 = Eigen::Matrix<double, 12, 1>;
+using Vector18 = Eigen::Matrix<double, 18, 1>;
+using Matrix18 = Eigen::Matrix<double, 18, 18>;
+using Matrix3x18 = Eigen::Matrix<double, 3, 18>;
+using Matrix6x18 = Eigen::Matrix<double, 6, 18>;
+using Isometry3 = Eigen::Isometry3d;
+
+/// Mass properties of one body: a value.
+struct SpatialInertia {
+  double mass = 0.0;   ///< kg
+  Vector3 p_BCm = Vector3::Zero();  ///< centre of mass in the body frame, m
+  Matrix3 I_BCm = Matrix3::Zero();  ///< rotational inertia about the CoM, in the body frame, kg m^2
+};
+
+/// Position, velocity and effort limits of one joint: a value.
+struct JointLimits {
+  double lower = 0.0;     ///< rad
+  double upper = 0.0;     ///< rad
+  double velocity = 0.0;  ///< rad/s (magnitude)
+  double effort = 0.0;    ///< N m (magnitude)
+};
+
+/// One body of the dynamic tree: a value.
+struct Body {
+  std::string name;         ///< URDF link name (the moving link; merged fixed links listed below)
+  int parent = -1;          ///< index of the parent body, -1 for the base
+  Isometry3 X_PJ = Isometry3::Identity();  ///< joint frame in the parent body frame at q = 0
+  Vector3 axis_J = Vector3::UnitX();       ///< unit joint axis in the joint (= child) frame
+  SpatialInertia inertia;   ///< the link plus every fixed link merged into it
+  std::string merged;       ///< names of the merged fixed links, comma separated (for reports)
+};
+
+/// The immutable model of the quadruped. An identity would be wasteful to copy around, but it is a
+/// plain value: copyable, and never modified after Load*.
+class RobotModel {
+ public:
+  /// Parses the URDF at `path`. Throws std::runtime_error naming the file and the problem when the
+  /// file is missing or malformed, or when it is not an Aliengo-like quadruped: a tree with a base
+  /// link `trunk` (or the URDF root), twelve revolute/continuous leg joints with Surefoot's names,
+  /// every moving link with a finite, positive-definite inertial, and a foot link per leg with a
+  /// sphere collision.
+  static RobotModel LoadFromFile(const std::filesystem::path& path);
+  /// The same from URDF text; `source` names it in error messages.
+  static RobotModel LoadFromString(std::string_view urdf_xml, std::string_view source);
+
+  const std::string& name() const { return name_; }
+  const std::string& source() const { return source_; }
+  const std::array<Body, kNumBodies>& bodies() const { return bodies_; }
+  const Body& body(int index) const { return bodies_[static_cast<std::size_t>(index)]; }
+  const JointLimits& joint_limits(int joint) const { return limits_[static_cast<std::size_t>(joint)]; }
+  /// Foot centre in the calf body frame of `leg`.
+  const Vector3& p_CalfFoot(int leg) const { return p_calf_foot_[static_cast<std::size_t>(leg)]; }
+  /// Foot contact sphere radius, m.
+  double foot_radius() const { return foot_radius_; }
+  /// Trunk collision box (length x, width y, height z), m, centred at `p_BTrunkBox`.
+  const Vector3& trunk_box_size() const { return trunk_box_size_; }
+  const Vector3& p_BTrunkBox() const { return p_b_trunk_box_; }
+  /// Sum of all URDF masses, kg.
+  double total_mass() const { return total_mass_; }
+  /// Hip (ab/ad joint) origin of `leg` in B.
+  Vector3 p_BHip(int leg) const { return body(BodyIndex(leg, 0)).X_PJ.translation(); }
+
+ private:
+  RobotModel() = default;
+  friend class RobotModelBuilder;
+
+  std::string name_;
+  std::string source_;
+  std::array<Body, kNumBodies> bodies_{};
+  std::array<JointLimits, kNumJoints> limits_{};
+  std::array<Vector3, kNumLegs> p_calf_foot_{};
+  double foot_radius_ = 0.0;
+  Vector3 trunk_box_size_ = Vector3::Zero();
+  Vector3 p_b_trunk_box_ = Vector3::Zero();
+  double total_mass_ = 0.0;
+};
+
+/// The mutable workspace of the model algorithms, sized once from the model: one per thread.
+/// An algorithm fills the fields its documentation names; nothing here allocates after
+/// construction. Values are meaningful only after the algorithm that writes them has run.
+struct RobotData {
+  explicit RobotData(const RobotModel& model);
+
+  // Written by CalcForwardKinematics.
+  std::array<Isometry3, kNumBodies> X_WBody;   ///< pose of each body in W
+  std::array<Isometry3, kNumBodies> X_BBody;   ///< pose of each body in the base frame B
+  std::array<Vector3, kNumLegs> p_WF;          ///< foot centres in W
+  std::array<Vector3, kNumLegs> p_BF;          ///< foot centres in B
+  // Written by CalcFootJacobians (needs forward kinematics).
+  std::array<Matrix3, kNumLegs> J_BF_leg;      ///< d p_BF / d q_leg, 3x3, in B
+  std::array<Matrix3x18, kNumLegs> J_WF;       ///< d p_WF / d v (floating base), 3x18, in W
+  // Written by CalcMassMatrix (CRBA): joint-space inertia, both triangles filled.
+  Matrix18 M;
+  // Written by CalcInverseDynamics / CalcNonlinearEffects (RNEA): generalized forces.
+  Vector18 tau;
+  // Written by CalcCenterOfMass.
+  Vector3 p_WCm;                ///< total CoM in W
+  // Written by CalcCentroidalMomentumMatrix: h_G = A_G v, (linear; angular about the CoM) in W.
+  Matrix6x18 A_G;
+
+  // Scratch for the recursions (spatial quantities per body); not part of the results.
+  std::array<Vector6, kNumBodies> scratch_v;
+  std::array<Vector6, kNumBodies> scratch_a;
+  std::array<Vector6, kNumBodies> scratch_f;
+  std::array<Eigen::Matrix<double, 6, 6>, kNumBodies> scratch_I;
+  std::array<Eigen::Matrix<double, 6, 6>, kNumBodies> scratch_Ic;
+  std::array<Vector6, kNumBodies> scratch_S;   ///< joint motion subspace per body, in the body frame
+};
+
+}  // namespace surefoot::model
