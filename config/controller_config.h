@@ -1,0 +1,105 @@
+#pragma once
+/// @file
+/// The controller's parameters (config/controller.yaml), as plain values. Defaults are the paper's
+/// (Medeiros et al., RA-L 2025; ARCHITECTURE.md "Parameters from the paper"); every field is
+/// documented, with its unit and allowed range, in config/controller.yaml and validated by
+/// LoadControllerConfig (config/config_loader.h).
+
+#include <array>
+#include <chrono>
+
+namespace surefoot::config {
+
+/// Relaxed log-barrier parameters of one inequality constraint (Grandia 2022; paper Table I).
+struct BarrierParams {
+  double mu = 0.1;      ///< barrier weight, > 0
+  double delta = 0.01;  ///< relaxation (switch from log to quadratic), > 0
+};
+
+struct LoopConfig {
+  double wbc_rate_hz = 250.0;  ///< rt loop (HAL read, estimation, WBC, HAL write)
+  double mpc_rate_hz = 100.0;  ///< MPC loop
+};
+
+struct GaitConfig {
+  double stride_duration_s = 4.0;    ///< crawl, one leg at a time
+  double target_distance_m = 0.10;   ///< target base displacement per stride (25 % of leg height)
+  double step_height_m = 0.08;       ///< swing apex above the straight line lift-off -> touch-down
+  double liftoff_velocity_mps = 0.2;    ///< normal velocity at lift-off
+  double touchdown_velocity_mps = -0.2; ///< normal velocity at touch-down (negative: downward)
+  double nominal_height_m = 0.40;    ///< nominal base height above the local ground
+};
+
+struct MpcConfig {
+  double horizon_s = 1.0;
+  double dt_s = 0.015;
+  int sqp_iterations = 1;            ///< real-time iterations per MPC call
+  double friction_coefficient = 0.5; ///< mu_c of the friction cone
+  double support_polygon_margin_m = 0.02;  ///< alpha: inward offset of the support polygon
+  double max_normal_force_n = 400.0; ///< contact force limit (upper bound of f_n)
+  // Cost weights (diagonals): Q over the state, R over the input, W_p / W_v over foot tracking.
+  std::array<double, 6> q_momentum{};      ///< h_com (linear, angular)
+  std::array<double, 6> q_base{};          ///< base pose (x, y, z, yaw, pitch, roll)
+  double q_joint = 0.0;                    ///< per joint position
+  double r_force = 0.0;                    ///< per contact-force component
+  double r_joint_velocity = 0.0;           ///< per joint velocity
+  double w_foot_position = 0.0;
+  double w_foot_velocity = 0.0;
+  // Relaxed-barrier parameters per inequality constraint (paper Table I).
+  BarrierParams friction_cone{10.0, 0.1};
+  BarrierParams foot_placement{0.1, 0.005};
+  BarrierParams joint_position_limits{0.1, 0.01};
+  BarrierParams joint_velocity_limits{0.1, 0.1};
+  BarrierParams contact_force_limits{1.0, 0.5};
+  BarrierParams support_polygon{100.0, 0.02};
+  BarrierParams probing_force{0.7, 0.7};
+};
+
+struct ProbingConfig {
+  double envelope_hold_s = 0.1;            ///< each envelope force held this long
+  int alternative_footholds = 3;           ///< alternatives ahead of the probing point
+  double alternative_spacing_m = 0.075;
+  int probe_around_points = 4;             ///< front, back, left, right
+  double probe_around_radius_m = 0.025;
+  double collapse_displacement_m = 0.03;   ///< foot motion while probing that means collapse
+  double max_leg_extension_m = 0.46;       ///< hip-to-foot distance where descending stops
+};
+
+struct EstimationConfig {
+  double contact_force_threshold_n = 30.0;  ///< normal force that counts as contact
+  int contact_samples = 3;                  ///< successive samples over the threshold
+  double momentum_observer_gain = 50.0;     ///< 1/s
+};
+
+struct WbcConfig {
+  std::array<double, 3> kp_linear{};   ///< N/m, base position error (x, y, z)
+  std::array<double, 3> kd_linear{};   ///< N s/m
+  std::array<double, 3> kp_angular{};  ///< N m/rad, base orientation error (roll, pitch, yaw)
+  std::array<double, 3> kd_angular{};  ///< N m s/rad
+  std::array<double, 3> kp_swing{};    ///< N/m, swing foot Cartesian impedance
+  std::array<double, 3> kd_swing{};    ///< N s/m
+  double min_normal_force_n = 5.0;     ///< lower bound of f_n in the force-distribution QP
+  double max_normal_force_n = 400.0;   ///< upper bound of f_n
+  double force_bias_weight = 1e-3;     ///< weight of the MPC reference forces as the QP's bias
+  double friction_coefficient = 0.5;
+};
+
+struct StandUpConfig {
+  double duration_s = 2.0;         ///< joint-PD interpolation from the measured to the nominal pose
+  double kp = 80.0;                ///< N m/rad
+  double kd = 2.0;                 ///< N m s/rad
+  double damping_kd = 2.0;         ///< damping mode, N m s/rad
+};
+
+/// The whole controller configuration: a value.
+struct ControllerConfig {
+  LoopConfig loops;
+  GaitConfig gait;
+  MpcConfig mpc;
+  ProbingConfig probing;
+  EstimationConfig estimation;
+  WbcConfig wbc;
+  StandUpConfig stand_up;
+};
+
+}  // namespace surefoot::config
