@@ -6,7 +6,8 @@
 /// LoadControllerConfig (config/config_loader.h).
 
 #include <array>
-#include <chrono>
+#include <cmath>
+#include <filesystem>
 
 namespace surefoot::config {
 
@@ -22,27 +23,27 @@ struct LoopConfig {
 };
 
 struct GaitConfig {
-  double stride_duration_s = 4.0;    ///< crawl, one leg at a time
-  double target_distance_m = 0.10;   ///< target base displacement per stride (25 % of leg height)
-  double step_height_m = 0.08;       ///< swing apex above the straight line lift-off -> touch-down
-  double liftoff_velocity_mps = 0.2;    ///< normal velocity at lift-off
-  double touchdown_velocity_mps = -0.2; ///< normal velocity at touch-down (negative: downward)
-  double nominal_height_m = 0.40;    ///< nominal base height above the local ground
+  double stride_duration_s = 4.0;     ///< crawl, one leg at a time
+  double target_distance_m = 0.10;    ///< target base displacement per stride (25 % of leg height)
+  double step_height_m = 0.08;        ///< swing apex above the straight line lift-off -> touch-down
+  double liftoff_velocity_mps = 0.2;  ///< normal velocity at lift-off
+  double touchdown_velocity_mps = -0.2;  ///< normal velocity at touch-down (negative: downward)
+  double nominal_height_m = 0.40;        ///< nominal base height above the local ground
 };
 
 struct MpcConfig {
   double horizon_s = 1.0;
   double dt_s = 0.015;
-  int sqp_iterations = 1;            ///< real-time iterations per MPC call
-  double friction_coefficient = 0.5; ///< mu_c of the friction cone
+  int sqp_iterations = 1;                  ///< real-time iterations per MPC call
+  double friction_coefficient = 0.5;       ///< mu_c of the friction cone
   double support_polygon_margin_m = 0.02;  ///< alpha: inward offset of the support polygon
-  double max_normal_force_n = 400.0; ///< contact force limit (upper bound of f_n)
+  double max_normal_force_n = 400.0;       ///< contact force limit (upper bound of f_n)
   // Cost weights (diagonals): Q over the state, R over the input, W_p / W_v over foot tracking.
-  std::array<double, 6> q_momentum{};      ///< h_com (linear, angular)
-  std::array<double, 6> q_base{};          ///< base pose (x, y, z, yaw, pitch, roll)
-  double q_joint = 0.0;                    ///< per joint position
-  double r_force = 0.0;                    ///< per contact-force component
-  double r_joint_velocity = 0.0;           ///< per joint velocity
+  std::array<double, 6> q_momentum{};  ///< h_com / robot mass (linear, angular), as in OCS2
+  std::array<double, 6> q_base{};      ///< base pose (x, y, z, yaw, pitch, roll)
+  double q_joint = 0.0;                ///< per joint position
+  double r_force = 0.0;                ///< per contact-force component
+  double r_joint_velocity = 0.0;       ///< per joint velocity
   double w_foot_position = 0.0;
   double w_foot_velocity = 0.0;
   // Relaxed-barrier parameters per inequality constraint (paper Table I).
@@ -56,13 +57,13 @@ struct MpcConfig {
 };
 
 struct ProbingConfig {
-  double envelope_hold_s = 0.1;            ///< each envelope force held this long
-  int alternative_footholds = 3;           ///< alternatives ahead of the probing point
+  double envelope_hold_s = 0.1;   ///< each envelope force held this long
+  int alternative_footholds = 3;  ///< alternatives ahead of the probing point
   double alternative_spacing_m = 0.075;
-  int probe_around_points = 4;             ///< front, back, left, right
+  int probe_around_points = 4;  ///< front, back, left, right
   double probe_around_radius_m = 0.025;
-  double collapse_displacement_m = 0.03;   ///< foot motion while probing that means collapse
-  double max_leg_extension_m = 0.46;       ///< hip-to-foot distance where descending stops
+  double collapse_displacement_m = 0.03;  ///< foot motion while probing that means collapse
+  double max_leg_extension_m = 0.46;      ///< hip-to-foot distance where descending stops
 };
 
 struct EstimationConfig {
@@ -85,14 +86,22 @@ struct WbcConfig {
 };
 
 struct StandUpConfig {
-  double duration_s = 2.0;         ///< joint-PD interpolation from the measured to the nominal pose
-  double kp = 80.0;                ///< N m/rad
-  double kd = 2.0;                 ///< N m s/rad
-  double damping_kd = 2.0;         ///< damping mode, N m s/rad
+  double duration_s = 2.0;  ///< joint-PD interpolation from the measured to the nominal pose
+  double kp = 80.0;         ///< N m/rad
+  double kd = 2.0;          ///< N m s/rad
+  double damping_kd = 2.0;  ///< damping mode, N m s/rad
 };
+
+/// Number of shooting intervals over the MPC horizon: ceil(horizon / dt - 1e-9), the last one
+/// shorter when dt does not divide the horizon (as OCS2 discretises): 1.0 s / 0.015 s -> 67
+/// intervals, 66 of 0.015 s and a last one of 0.010 s. Precondition: horizon_s >= dt_s > 0.
+inline int CalcMpcIntervalCount(const MpcConfig& mpc) {
+  return static_cast<int>(std::ceil(mpc.horizon_s / mpc.dt_s - 1e-9));
+}
 
 /// The whole controller configuration: a value.
 struct ControllerConfig {
+  std::filesystem::path source_file;  ///< the YAML file this was loaded from (for messages)
   LoopConfig loops;
   GaitConfig gait;
   MpcConfig mpc;

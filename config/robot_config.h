@@ -5,9 +5,8 @@
 /// by LoadRobotConfig (config/config_loader.h).
 
 #include <array>
-#include <cstdint>
-#include <filesystem>
 #include <chrono>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -15,10 +14,11 @@ namespace surefoot::config {
 
 inline constexpr int kNumJoints = 12;
 inline constexpr int kNumLegs = 4;
+inline constexpr int kMaxBuses = 8;  ///< buses a robot may have (one per leg by default)
 
 /// Value ranges of the MIT motor protocol for one motor model (reference/can-motor-protocol.md).
 struct MotorModel {
-  std::string name;              ///< e.g. "aliengo_hip_thigh"
+  std::string name;                     ///< e.g. "aliengo_hip_thigh"
   double p_min = -12.5, p_max = 12.5;   ///< rad
   double v_min = -65.0, v_max = 65.0;   ///< rad/s
   double kp_min = 0.0, kp_max = 500.0;  ///< N m/rad
@@ -42,26 +42,27 @@ struct JointConfig {
 };
 
 struct BusConfig {
-  std::string interface;        ///< SocketCAN interface, e.g. "can0"
-  int bitrate = 1000000;        ///< bit/s
-  int host_id = 0;              ///< CAN id replies are sent to (CAN_MASTER)
+  std::string interface;  ///< SocketCAN interface, e.g. "can0"
+  int bitrate = 1000000;  ///< bit/s
+  int host_id = 0;        ///< CAN id replies are sent to (CAN_MASTER)
 };
 
 struct ImuConfig {
-  int bus = 0;                  ///< bus carrying the IMU frames
-  int base_id = 0x100;          ///< first of the IMU's CAN ids (see hal/can/README.md)
+  int bus = 0;          ///< bus carrying the IMU frames
+  int base_id = 0x100;  ///< first of the IMU's CAN ids (see hal/can/README.md)
 };
 
 /// The robot configuration: a value.
 struct RobotConfig {
-  std::filesystem::path urdf;   ///< resolved relative to the YAML file's folder
+  std::filesystem::path source_file;  ///< the YAML file this was loaded from (for messages)
+  std::filesystem::path urdf;         ///< resolved relative to the YAML file's folder
   std::array<JointConfig, kNumJoints> joints;
-  std::array<BusConfig, kNumLegs> buses;  ///< one bus per leg by default
+  std::vector<BusConfig> buses;  ///< 1..kMaxBuses; one bus per leg by default
   std::vector<MotorModel> motor_models;
   ImuConfig imu;
   std::array<double, kNumJoints> nominal_stance{};  ///< rad, standing pose (hip, thigh, calf)*4
   std::chrono::milliseconds reply_timeout{2};       ///< a reply missing this long counts as missed
-  int max_missed_replies = 5;   ///< successive misses on a joint that raise a fault
+  int max_missed_replies = 5;  ///< successive misses on a joint that raise a fault
 };
 
 }  // namespace surefoot::config

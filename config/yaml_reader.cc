@@ -40,13 +40,6 @@ std::string FormatMessage(const std::string& file, int line, const std::string& 
   return out;
 }
 
-// Shortest text that reads back as the same double ("0.015", "1e-09").
-std::string FormatNumber(double x) {
-  std::array<char, 32> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
-  return std::string(buffer.data(), result.ptr);
-}
-
 // yaml-cpp gives null nodes no reliable mark; their key's line stands in.
 int LineOf(const YAML::Node& node, int fallback) {
   if (node.IsNull()) return fallback;
@@ -118,6 +111,12 @@ std::string SizeRange(std::size_t min_size, std::size_t max_size, std::string_vi
 
 }  // namespace
 
+std::string FormatNumber(double x) {
+  std::array<char, 32> buffer{};
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
+  return std::string(buffer.data(), result.ptr);
+}
+
 // ---- ConfigError ----
 
 ConfigError::ConfigError(std::string file, int line, std::string key_path, std::string problem,
@@ -151,6 +150,13 @@ std::string Range::ToString() const {
   return "any finite number";
 }
 
+namespace {
+std::string NumberIn(const Range& range) {
+  const std::string text = range.ToString();
+  return text == "any finite number" ? text : StrCat("a number in ", text);
+}
+}  // namespace
+
 // ---- YamlMap ----
 
 YamlMap::YamlMap(std::shared_ptr<internal::Document> doc, YAML::Node node, std::string path,
@@ -173,7 +179,7 @@ void YamlMap::Throw(const std::string& path, int line, std::string_view problem,
 
 void YamlMap::Fail(std::string_view key, std::string_view problem, std::string_view value,
                    std::string_view allowed) const {
-  const std::optional<Found> found = Lookup(key);
+  const std::optional<Found> found = Lookup(key.substr(0, key.find('[')));
   Throw(KeyPath(key), found ? found->line : line_, problem, value, allowed);
 }
 
@@ -217,7 +223,7 @@ YamlMap::Found YamlMap::Require(std::string_view key, std::string_view what_expe
 double YamlMap::ToDouble(const YAML::Node& node, const std::string& path, int line,
                          Range range) const {
   line = LineOf(node, line);
-  const std::string allowed = std::string("a number in ") + range.ToString();
+  const std::string allowed = NumberIn(range);
   if (!IsPlainScalar(node)) Throw(path, line, "wrong type", Describe(node), allowed);
   const std::string& text = node.Scalar();
   if (IsYamlNonFinite(text)) Throw(path, line, "not finite", text, allowed);
@@ -248,13 +254,12 @@ YAML::Node YamlMap::ToList(const YAML::Node& node, const std::string& path, int 
 }
 
 YamlMap YamlMap::AsMap(const YAML::Node& node, std::string path, int line) const {
-  line = LineOf(node, line);
   if (!node.IsMap()) Throw(path, line, "wrong type", Describe(node), "a map");
   return YamlMap(doc_, node, std::move(path), line);
 }
 
 double YamlMap::GetDouble(std::string_view key, Range range) const {
-  const Found found = Require(key, std::string("a number in ") + range.ToString());
+  const Found found = Require(key, NumberIn(range));
   return ToDouble(found.value, KeyPath(key), found.line, range);
 }
 
@@ -351,7 +356,8 @@ std::vector<YamlMap> YamlMap::GetMapList(std::string_view key, std::size_t min_s
   std::vector<YamlMap> out;
   out.reserve(list.size());
   for (std::size_t i = 0; i < list.size(); ++i) {
-    out.push_back(AsMap(list[i], path + "[" + std::to_string(i) + "]", found.line));
+    out.push_back(
+        AsMap(list[i], path + "[" + std::to_string(i) + "]", LineOf(list[i], found.line)));
   }
   return out;
 }
@@ -406,7 +412,7 @@ YamlMap ParseYaml(std::string_view text, std::string source_name, std::filesyste
                       root.IsNull() ? "an empty document" : YamlMap::Describe(root),
                       "a map of keys");
   }
-  return YamlMap(doc, root, "", LineOf(root, 1));
+  return YamlMap(doc, root, "", 0);
 }
 
 YamlMap LoadYamlFile(const std::filesystem::path& file) {

@@ -5,7 +5,7 @@
 /// anything else is refused with a ConfigError that names the file, the line, the key path, the
 /// value found and what is allowed:
 ///
-///     robot.yaml:14: joints[2].lower: out of range: got 7.5, allowed [-6.2832, 6.2832]
+///     controller.yaml:53: mpc.friction_cone.mu: out of range: got 0, allowed (0, 10000]
 ///
 /// Typical use:
 ///
@@ -74,6 +74,18 @@ struct Range {
   std::string ToString() const;
 };
 
+/// Concatenates strings, string views and C strings, e.g. for ConfigError messages. (Also avoids
+/// GCC 12's false -Wrestrict warning on `"literal" + std::string&&`.)
+template <typename... Parts>
+std::string StrCat(const Parts&... parts) {
+  std::string out;
+  ((out += parts), ...);
+  return out;
+}
+
+/// The shortest text that reads back as the same double ("0.015", "1e-09", "250"), for messages.
+std::string FormatNumber(double x);
+
 namespace internal {
 struct Document;  // the parsed file and the record of which keys were read
 }  // namespace internal
@@ -82,8 +94,9 @@ struct Document;  // the parsed file and the record of which keys were read
 /// "joints[3]" for an element of a list). A value: copies refer to the same parsed document and
 /// share its record of which keys were read.
 ///
-/// Every getter marks its key as read, whether the key is present or not, so that Finish() can
-/// refuse the keys that no getter asked for and list the ones that were.
+/// Every getter records its key as known (present or not) and, if present, as read, so that
+/// Finish() can refuse the keys that no getter read and list the known ones in its message.
+/// Not thread-safe (copies share the record).
 /// Required getters throw ConfigError if the key is missing; optional ones (with a
 /// `default_value`) return the default when the key is absent, but an explicit null
 /// (`key:` or `key: ~`) is refused like any other wrong type. Defaults are not range-checked.
@@ -104,7 +117,7 @@ class YamlMap {
   bool GetBool(std::string_view key) const;
   bool GetBool(std::string_view key, bool default_value) const;
 
-  /// Non-empty string scalar (quoted or not).
+  /// Non-empty string scalar (quoted or not; a plain number such as 12 is read as "12").
   std::string GetString(std::string_view key) const;
   std::string GetString(std::string_view key, std::string default_value) const;
   /// String that must be one of `allowed`.
@@ -153,8 +166,9 @@ class YamlMap {
   void Finish() const;
 
   /// Throws a ConfigError about `key` of this mapping (for checks across fields, e.g. lower <
-  /// upper). The line is the key's if present, else the mapping's. `value` and `allowed` are
-  /// written as given.
+  /// upper). `key` may index into a list ("stance[1][2]"). The line is the key's if present, else
+  /// that of this mapping's own key (none for the root). `value` and `allowed` are written as
+  /// given.
   [[noreturn]] void Fail(std::string_view key, std::string_view problem, std::string_view value,
                          std::string_view allowed) const;
 
@@ -193,7 +207,7 @@ class YamlMap {
   std::shared_ptr<internal::Document> doc_;
   YAML::Node node_;
   std::string path_;
-  int line_;  // 1-based line where this mapping starts, 0 if unknown
+  int line_;  // 1-based line of this mapping's key (or list element), 0 for the root
 };
 
 /// Reads and parses a YAML file whose top level is a mapping. The file name in messages is

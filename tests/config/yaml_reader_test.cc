@@ -65,7 +65,7 @@ TEST(YamlReaderTest, MissingRequiredKeyNamesPathAndExpectation) {
   const YamlMap mpc = root.GetMap("mpc");
   EXPECT_EQ(
       ErrorOf([&] { mpc.GetDouble("dt_s", {.min = 0.0, .max = 0.1, .min_exclusive = true}); }),
-      "t.yaml:2: mpc.dt_s: missing required key: got nothing, allowed a number in (0, 0.1]");
+      "t.yaml:1: mpc.dt_s: missing required key: got nothing, allowed a number in (0, 0.1]");
 }
 
 TEST(YamlReaderTest, StringWhereNumberExpectedIsWrongType) {
@@ -107,11 +107,11 @@ TEST(YamlReaderTest, NullIsRefusedEvenForOptionalKeys) {
 TEST(YamlReaderTest, NanAndInfinityAreRefused) {
   const YamlMap root = Parse("a: .nan\nb: -.inf\nc: nan\n");
   EXPECT_EQ(ErrorOf([&] { root.GetDouble("a", {}); }),
-            "t.yaml:1: a: not finite: got .nan, allowed a number in any finite number");
+            "t.yaml:1: a: not finite: got .nan, allowed any finite number");
   EXPECT_EQ(ErrorOf([&] { root.GetDouble("b", {.min = 0.0}); }),
             "t.yaml:2: b: not finite: got -.inf, allowed a number in >= 0");
   EXPECT_EQ(ErrorOf([&] { root.GetDouble("c", {}); }),
-            "t.yaml:3: c: not finite: got nan, allowed a number in any finite number");
+            "t.yaml:3: c: not finite: got nan, allowed any finite number");
 }
 
 TEST(YamlReaderTest, OutOfRangeNamesValueAndRange) {

@@ -1,0 +1,109 @@
+# Surefoot's controller parameters. Loaded and validated by LoadControllerConfig
+# (config/config_loader.h): every key below is required, unknown keys are refused, and each value
+# must lie in the range given in its comment ("(a, b]": a excluded, b included). SI units.
+# Sources: "paper" = Medeiros et al., RA-L 2025 (/work/shared/paper), by section; "Table I" =
+# its barrier-parameter table; ARCH = /work/shared/ARCHITECTURE.md "Parameters from the paper";
+# OCS2 = leggedrobotics/ocs2 ocs2_legged_robot/config/mpc/task.info; "project" = chosen here, to
+# be tuned in simulation.
+
+loops:
+  wbc_rate_hz: 250.0  # rt loop (HAL read, estimation, WBC, HAL write), Hz, [10, 2000]. Paper IV.
+  mpc_rate_hz: 100.0  # MPC loop, Hz, (0, 1000], <= wbc_rate_hz. Paper IV.
+
+gait:
+  stride_duration_s: 4.0        # crawl stride (one leg at a time), s, (0, 60]. Paper II-B.3.
+  target_distance_m: 0.10       # base target per stride, m, (0, 0.5]; 25 % of leg height.
+                                # Paper III-1 (PRE_OPT).
+  step_height_m: 0.08           # swing apex above the lift-off/touch-down line, m, (0, 0.3].
+                                # Project (OCS2 swingHeight 0.1, lower for a slow crawl).
+  liftoff_velocity_mps: 0.2     # foot velocity along the normal at lift-off, m/s, [0, 2].
+                                # OCS2 liftOffVelocity.
+  touchdown_velocity_mps: -0.2  # foot velocity along the normal at touch-down (negative: down),
+                                # m/s, [-2, 0]. Project (OCS2 -0.4; softer for probing).
+  nominal_height_m: 0.40        # base height above the local ground, m, [0.1, 1]. legged_control
+                                # Aliengo comHeight 0.4 (PARAMETERS.md 7).
+
+mpc:
+  horizon_s: 1.0              # prediction horizon, s, (0, 10]. Paper II-C, IV.
+  dt_s: 0.015                 # shooting interval, s, (0, 0.1], <= horizon_s, at most 1000
+                              # intervals. Paper IV. dt does not divide 1.0 s: the horizon is
+                              # ceil(horizon/dt - 1e-9) = 67 intervals, the last 0.010 s
+                              # (CalcMpcIntervalCount in config/controller_config.h).
+  sqp_iterations: 1           # SQP iterations per MPC call (real-time iteration), integer
+                              # [1, 50]. OCS2 runtimeMaxNumIterations.
+  friction_coefficient: 0.5   # mu_c of the friction cone, (0, 2]. Paper II-B.5.
+  support_polygon_margin_m: 0.02  # alpha, inward offset of the support polygon, m, [0, 0.2].
+                                  # Paper II-C eq. (support polygon); value: project.
+  max_normal_force_n: 400.0   # upper contact-force limit f_n, N, (0, 5000]. Project (about 1.6 x
+                              # the 24.9 kg robot's weight on one foot).
+  # Cost weights, diagonals of Q, R, W_p, W_v (paper II-B.4); the OCS2 legged_robot values.
+  q_momentum: [15.0, 15.0, 30.0, 5.0, 10.0, 10.0]  # Q on h_com / mass (linear x, y, z; angular
+                                                   # x, y, z), each [0, 1e6]. OCS2 Q.
+  q_base: [500.0, 500.0, 500.0, 100.0, 200.0, 200.0]  # Q on base pose (x, y, z, yaw, pitch,
+                                                      # roll), each [0, 1e6]. OCS2 Q.
+  q_joint: 20.0               # Q per joint position, [0, 1e6]. OCS2 Q.
+  r_force: 0.001              # R per contact-force component, (0, 1e6] (R must be positive
+                              # definite). OCS2 R: 1.0 x scaling 1e-3.
+  r_joint_velocity: 5.0       # R per joint velocity, (0, 1e6]. OCS2 R: 5000 x scaling 1e-3.
+  w_foot_position: 100.0      # W_p per swing-foot position component, [0, 1e6]. Project (OCS2
+                              # tracks feet by constraints only).
+  w_foot_velocity: 1.0        # W_v per swing-foot velocity component, [0, 1e6]. Project.
+  # Relaxed log-barrier (mu: weight, delta: where log turns quadratic) of each inequality
+  # constraint; each mu in (0, 1e4], each delta in (0, 1e3]. Table I (paper II-C).
+  friction_cone: {mu: 10.0, delta: 0.1}
+  foot_placement: {mu: 0.1, delta: 0.005}
+  joint_position_limits: {mu: 0.1, delta: 0.01}
+  joint_velocity_limits: {mu: 0.1, delta: 0.1}
+  contact_force_limits: {mu: 1.0, delta: 0.5}
+  support_polygon: {mu: 100.0, delta: 0.02}
+  probing_force: {mu: 0.7, delta: 0.7}
+
+probing:
+  envelope_hold_s: 0.1          # each GRF-envelope force held this long, s, (0, 5], at least one
+                                # MPC period. Paper II-C.
+  alternative_footholds: 3      # alternatives ahead of the probing point, integer [0, 10].
+                                # Paper III-3.
+  alternative_spacing_m: 0.075  # spacing of the alternatives, m, (0, 0.5]. Paper III-3.
+  probe_around_points: 4        # points probed around a foothold (front, back, left, right),
+                                # integer [0, 16]. Paper III-5.
+  probe_around_radius_m: 0.025  # their distance from the foothold (footpad radius), m, (0, 0.2].
+                                # Paper III-5.
+  collapse_displacement_m: 0.03  # foot motion while probing that means collapse, m, (0, 0.2].
+                                 # Paper III-5.
+  max_leg_extension_m: 0.46     # hip-to-foot distance where descending stops, m, (0, 1]. Project:
+                                # thigh + calf = 0.5 m (PARAMETERS.md 4); 0.46 keeps the calf at
+                                # about -0.8 rad, inside its -0.646 limit.
+
+estimation:
+  contact_force_threshold_n: 30.0  # normal force that counts as contact, N, (0, 1000]. Paper
+                                   # III-4 (value: project, about half a foot's share of weight).
+  contact_samples: 3               # successive samples over the threshold, integer [1, 100]. ARCH.
+  momentum_observer_gain: 50.0     # momentum-observer gain, 1/s, (0, 1000]. Project.
+
+wbc:
+  kp_linear: [1000.0, 1000.0, 1500.0]  # base position stiffness (x, y, z), N/m, each [0, 1e5].
+                                       # Project, for the 25 kg robot.
+  kd_linear: [100.0, 100.0, 150.0]     # base velocity damping, N s/m, each [0, 1e4]. Project.
+  kp_angular: [300.0, 300.0, 200.0]    # base orientation stiffness (roll, pitch, yaw), N m/rad,
+                                       # each [0, 1e5]. Project.
+  kd_angular: [30.0, 30.0, 20.0]       # base angular damping, N m s/rad, each [0, 1e4]. Project.
+  kp_swing: [400.0, 400.0, 400.0]      # swing-foot Cartesian stiffness (x, y, z), N/m, each
+                                       # [0, 1e5]. Project.
+  kd_swing: [20.0, 20.0, 20.0]         # swing-foot damping, N s/m, each [0, 1e4]. Project.
+  min_normal_force_n: 5.0       # lower bound of f_n in the force-distribution QP, N, [0, 1000],
+                                # < max_normal_force_n. Project (keeps stance feet loaded).
+  max_normal_force_n: 400.0     # upper bound of f_n, N, (0, 5000]. Project, as mpc.
+  force_bias_weight: 0.001      # weight of the MPC forces as the QP's bias, [0, 1e6]. Paper IV
+                                # (forces as a bias); value: project.
+  friction_coefficient: 0.5     # friction cone in the QP, (0, 2]. Paper II-B.5.
+
+stand_up:
+  duration_s: 2.0   # joint-PD interpolation from the measured to the nominal pose, s, (0, 60].
+                    # Project.
+  kp: 80.0          # joint stiffness while standing up, N m/rad, [0, 1000] and inside every
+                    # motor model's kp range (CheckConfigsCompatible). Project, between the SDK
+                    # example's 20 and Gazebo's 100..300 (PARAMETERS.md 8).
+  kd: 2.0           # joint damping while standing up, N m s/rad, [0, 100] and inside every motor
+                    # model's kd range. SDK example (PARAMETERS.md 8).
+  damping_kd: 2.0   # joint damping of the damping mode (zero stiffness), N m s/rad, [0, 100] and
+                    # inside every motor model's kd range. Project.
