@@ -93,7 +93,7 @@ struct StandUpConfig {
 };
 
 /// Number of shooting intervals over the MPC horizon: ceil(horizon / dt - 1e-9), the last one
-/// shorter when dt does not divide the horizon (as OCS2 discretises): 1.0 s / 0.015 s -> 67
+/// shorter when dt does not divide the horizon: 1.0 s / 0.015 s -> 67
 /// intervals, 66 of 0.015 s and a last one of 0.010 s. Precondition: horizon_s >= dt_s > 0.
 inline int CalcMpcIntervalCount(const MpcConfig& mpc) {
   return static_cast<int>(std::ceil(mpc.horizon_s / mpc.dt_s - 1e-9));
