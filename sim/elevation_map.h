@@ -1,0 +1,77 @@
+#pragma once
+/// @file
+/// The simulated elevation map: a robot-centric 2.5D grid of terrain heights made by casting rays
+/// straight down (-z of W) onto the terrain's ODE geoms, with seeded Gaussian noise, as a
+/// depth-camera elevation map (Fankhauser 2018) would show the terrain: the plank field flat and
+/// seemingly safe, holes where planks are missing.
+///
+/// The grid's axes are W's x and y (not turned with the robot), and it moves with the robot in
+/// whole cells, so that a cell always covers the same patch of ground. The robot's own geoms are
+/// not in the terrain and cast no shadow (no occlusion is modelled).
+
+#include <chrono>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <ode/ode.h>
+
+#include "sim/elevation_map_settings.h"
+#include "sim/terrain.h"
+#include "sim/terrain_random.h"
+
+namespace surefoot::sim {
+
+/// A height grid: a value. Cell (i, j) has its centre at
+///     x = origin_x + i * resolution,   y = origin_y + j * resolution   (in W),
+/// i in [0, rows) along x, j in [0, cols) along y, and its height at heights[i * cols + j]
+/// (m in W; NaN where nothing was seen).
+struct HeightGrid {
+  double origin_x = 0.0;    ///< m, x of cell (0, 0)'s centre in W
+  double origin_y = 0.0;    ///< m, y of cell (0, 0)'s centre in W
+  double resolution = 0.0;  ///< m, cell edge
+  int rows = 0;             ///< cells along x
+  int cols = 0;             ///< cells along y
+  std::vector<double> heights;             ///< rows * cols, NaN = unknown
+  std::chrono::nanoseconds stamp{-1};      ///< simulated time of the update; -1 ns before the first
+
+  double at(int i, int j) const { return heights[static_cast<std::size_t>(i * cols + j)]; }
+  double CellX(int i) const { return origin_x + i * resolution; }
+  double CellY(int j) const { return origin_y + j * resolution; }
+  /// The cell containing (x, y), or false when it is off the grid.
+  bool FindCell(double x, double y, int* i, int* j) const;
+};
+
+/// Makes the height grid from the terrain: an identity (non-copyable). Holds a reference to the
+/// terrain, which must outlive it.
+class ElevationMapper {
+ public:
+  /// Sizes the grid from `settings` (cells per side = round(length / resolution), at least 1) and
+  /// seeds the noise with `seed`. Preconditions: settings as LoadScenario validates them.
+  ElevationMapper(const Terrain& terrain, const ElevationMapSettings& settings, std::uint64_t seed);
+  ElevationMapper(const ElevationMapper&) = delete;
+  ElevationMapper& operator=(const ElevationMapper&) = delete;
+  ~ElevationMapper();
+
+  /// Makes a new map around the base pose X_WB when `t` (simulated time) has reached the next
+  /// update time (the first call always updates; then every 1 / rate_hz s). Returns whether it
+  /// did. Allocates nothing. Cost: about one ray-geom test per ray and terrain geom over it.
+  bool Update(std::chrono::nanoseconds t, const Eigen::Isometry3d& X_WB);
+
+  /// The latest map (all NaN before the first update).
+  const HeightGrid& map() const { return grid_; }
+  const ElevationMapSettings& settings() const { return settings_; }
+
+ private:
+  void CastAll(double z_top, double z_bottom);
+
+  const Terrain& terrain_;
+  ElevationMapSettings settings_;
+  TerrainRng rng_;
+  HeightGrid grid_;
+  std::chrono::nanoseconds period_;
+  std::chrono::nanoseconds next_update_{std::chrono::nanoseconds::min()};
+  dGeomID ray_;
+};
+
+}  // namespace surefoot::sim

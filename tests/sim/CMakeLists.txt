@@ -1,0 +1,9 @@
+# Tests of sim/. This file is owned by the world branch (simworld); the block below is the terrain
+# branch's part.
+
+# ---- terrain, scenarios, elevation map (branch simterrain) ----
+surefoot_add_gtest(sim_terrain_test
+  SOURCES terrain_planks_test.cc
+  DEPS surefoot::sim
+  LABELS sim)
+# ---- end simterrain ----
