@@ -143,14 +143,16 @@ struct Terrain::Footprint {
   }
 };
 
-dSurfaceParameters MakeSurfaceParameters(const ContactSurface& surface, double dt) {
+dSurfaceParameters MakeSurfaceParameters(const ContactSurface& surface, double dt,
+                                         int contact_count) {
   dSurfaceParameters p{};
   p.mode = dContactApprox1;
   p.mu = surface.friction;
   if (surface.stiffness > 0.0) {
-    const double denominator = dt * surface.stiffness + surface.damping;
+    const double share = 1.0 / std::max(1, contact_count);
+    const double denominator = share * (dt * surface.stiffness + surface.damping);
     p.mode |= dContactSoftERP | dContactSoftCFM;
-    p.soft_erp = dt * surface.stiffness / denominator;
+    p.soft_erp = share * dt * surface.stiffness / denominator;
     p.soft_cfm = 1.0 / denominator;
   }
   return p;

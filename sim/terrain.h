@@ -41,10 +41,13 @@ struct ContactSurface {
   double damping = 0.0;   ///< N s/m; used when stiffness > 0
 };
 
-/// ODE surface parameters for `surface` at step size `dt` (s): friction with ODE's Approx1 friction
-/// pyramid, and, for a soft surface, the ERP/CFM pair that gives its stiffness and damping
-/// (ERP = dt k / (dt k + c), CFM = 1 / (dt k + c)).
-dSurfaceParameters MakeSurfaceParameters(const ContactSurface& surface, double dt);
+/// ODE surface parameters for one of `contact_count` (>= 1) contact points that dCollide gave for
+/// one geom pair, at step size `dt` (s): friction with ODE's Approx1 friction pyramid, and, for a
+/// soft surface, the ERP/CFM pair that gives each point k = stiffness / contact_count and
+/// c = damping / contact_count (ERP = dt k / (dt k + c), CFM = 1 / (dt k + c)), so that the pair
+/// together has the surface's stiffness and damping (ODE's points act in parallel).
+dSurfaceParameters MakeSurfaceParameters(const ContactSurface& surface, double dt,
+                                         int contact_count);
 
 /// Ground truth of one plank (evaluation only; never for control unless a flag asks for it).
 struct PlankTruth {

@@ -3,7 +3,8 @@
 
 # ---- terrain, scenarios, elevation map (branch simterrain) ----
 surefoot_add_gtest(sim_terrain_test
-  SOURCES terrain_planks_test.cc
+  SOURCES terrain_planks_test.cc terrain_foam_test.cc terrain_rocks_test.cc terrain_seed_test.cc
+          terrain_steps_test.cc
   DEPS surefoot::sim
   LABELS sim)
 # ---- end simterrain ----

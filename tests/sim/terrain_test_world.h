@@ -80,7 +80,7 @@ class TestWorld {
     if (surface == nullptr) surface = self->terrain_->FindSurface(b);
     const ContactSurface rigid{};
     for (int i = 0; i < n; ++i) {
-      contact[i].surface = MakeSurfaceParameters(surface != nullptr ? *surface : rigid, kDt);
+      contact[i].surface = MakeSurfaceParameters(surface != nullptr ? *surface : rigid, kDt, n);
       dJointID joint = dJointCreateContact(self->world_, self->contacts_, &contact[i]);
       dJointAttach(joint, body_a, body_b);
     }
