@@ -5,8 +5,9 @@
 # ---- terrain, scenarios, elevation map (branch simterrain) ----
 set(SUREFOOT_SIM_TERRAIN_SOURCES
     terrain.cc
+    scenario.cc
     elevation_map.cc)
-set(SUREFOOT_SIM_TERRAIN_DEPS PkgConfig::ODE Eigen3::Eigen)
+set(SUREFOOT_SIM_TERRAIN_DEPS surefoot::config PkgConfig::ODE Eigen3::Eigen)
 # ---- end simterrain ----
 
 surefoot_add_library(sim SOURCES ${SUREFOOT_SIM_TERRAIN_SOURCES} DEPS ${SUREFOOT_SIM_TERRAIN_DEPS})

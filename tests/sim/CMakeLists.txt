@@ -7,4 +7,8 @@ surefoot_add_gtest(sim_terrain_test
           terrain_steps_test.cc
   DEPS surefoot::sim
   LABELS sim)
+surefoot_add_gtest(sim_scenario_test
+  SOURCES scenario_loader_test.cc
+  DEPS surefoot::sim
+  LABELS sim)
 # ---- end simterrain ----

@@ -1,0 +1,37 @@
+# Loose rocks and bricks on the ground (Sec. III, "terrain with loose rocks"): free bodies that
+# slide and roll under a foot.
+# Frames: W, z up, x along the course (the robot walks to +x), y to the robot's left; the ground
+# is z = 0. SI units. Every key is required; unknown keys are refused. A ranged key takes a number
+# or {min: a, max: b}; each object draws its own value with the run's seed.
+
+name: rocks                  # shown in logs and metrics
+seed: 1                      # seed of a run that names none (surefoot-sim run --seed N overrides)
+duration: 600                # s of simulated time a run may last. (0, 86400]
+course_length: 3.5           # m: the run succeeds when the base reaches x >= this. (start.x, 200]
+friction: 0.5                # Coulomb coefficient of every terrain surface (the paper's mu_c). [0, 5]
+
+start:                       # base start in W; height = terrain height there + standing height
+  x: 0.0                     # m, on the ground before the rocks
+  y: 0.0                     # m, on the course's centreline
+  yaw: 0.0                   # rad, facing +x. [-pi, pi]
+
+elevation_map:               # the simulated robot-centric 2.5D map (sim/elevation_map.h)
+  length: 2.0                # m along x of W, centred on the base. [0.1, 20]
+  width: 2.0                 # m along y of W. [0.1, 20]
+  resolution: 0.02           # m, cell edge. [0.005, min(1, length, width)]
+  rate_hz: 10.0              # updates per simulated second. (0, 1000]
+  noise_stddev: 0.003        # m, Gaussian noise per cell and update. [0, 0.5]
+  rays_per_cell_side: 2      # n x n rays per cell, highest hit kept: 5 mm gaps go unseen. [1, 8]
+  max_height: 0.5            # m above the base where rays start; higher surfaces are clipped. (0, 5]
+  max_depth: 1.0             # m below the base beyond which nothing is seen (NaN). (0, 10]
+
+terrain:
+  type: rocks                # one of flat, steps, planks, rocks, foam
+  start_x: 1.0               # m, near edge of the rock field. [0, 100]
+  length: 2.0                # m along x. [0.1, 50]
+  width: 1.0                 # m along y, centred on y = 0. [0.1, 50]
+  count: 30                  # rocks, one per cell of a grid of side sqrt(2) size.max + 1 cm (here 55 cells). [1, 2000]
+  size: {min: 0.05, max: 0.12}  # m: each box edge drawn alone, or a sphere's diameter. [0.01, 1]
+  mass: {min: 0.3, max: 2.0}    # kg per rock. [0.01, 100]
+  sphere_share: 0.2          # share of rocks that are spheres (the others boxes). [0, 1]
+  rolling_damping: 0.02      # angular velocity lost per step (ODE has no rolling friction). [0, 1]

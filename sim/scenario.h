@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// A simulation scenario (config/scenarios/*.yaml): the terrain, where the robot starts, where the
+/// course ends, how long a run may last, and the simulated elevation map's settings. Loaded and
+/// validated like the configuration (config/yaml_reader.h): every key is required, every value is
+/// checked against its type and range, unknown keys are refused, and each refusal names the file,
+/// line, key path, value and what is allowed, e.g.
+///
+///     planks.yaml:31: terrain.spring_preload.min: min > max: got 60 > 40, allowed min <= max
+///
+/// Ranged parameters are written either as a number or as `{min: a, max: b}`; Terrain::Build
+/// draws them with the run's seed. The files' comments document every key.
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "sim/elevation_map_settings.h"
+#include "sim/terrain_spec.h"
+
+namespace surefoot::sim {
+
+/// Where the robot's base starts, in W: (x, y) and heading (yaw about z, rad). Its height is the
+/// world's to choose: the terrain's NominalHeightAt(x, y) plus the robot's standing height.
+struct StartPose {
+  double x = 0.0;    ///< m
+  double y = 0.0;    ///< m
+  double yaw = 0.0;  ///< rad, 0 = facing +x (along the course)
+};
+
+/// One scenario: a value.
+struct Scenario {
+  std::string name;                          ///< for logs and metrics
+  std::filesystem::path file;                ///< where it was read from (empty for ParseScenario)
+  std::uint64_t default_seed = 1;            ///< the seed of a run that names none
+  std::chrono::nanoseconds duration{0};      ///< longest run, simulated time
+  double course_length = 0.0;                ///< m, the goal: the base reaching x >= this
+  StartPose start;
+  ElevationMapSettings elevation_map;
+  TerrainSpec terrain;                       ///< includes the surfaces' friction
+};
+
+/// Reads and validates a scenario file. Throws config::ConfigError (a std::runtime_error) with
+/// file, line, key path, value and allowed range for anything wrong or unknown in it, and when
+/// the file is missing. A scenario it returns always builds (Terrain::Build does not throw).
+Scenario LoadScenario(const std::filesystem::path& file);
+
+/// The same from YAML text; `source_name` stands for the file in messages.
+Scenario ParseScenario(std::string_view text, std::string source_name);
+
+}  // namespace surefoot::sim
