@@ -11,4 +11,12 @@ surefoot_add_gtest(sim_scenario_test
   SOURCES scenario_loader_test.cc
   DEPS surefoot::sim
   LABELS sim)
+surefoot_add_gtest(sim_elevation_map_test
+  SOURCES elevation_map_test.cc
+  DEPS surefoot::sim
+  LABELS sim)
+surefoot_add_gtest(sim_terrain_alloc_test
+  SOURCES terrain_alloc_test.cc
+  DEPS surefoot::sim
+  LABELS sim)
 # ---- end simterrain ----

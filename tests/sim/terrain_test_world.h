@@ -53,6 +53,10 @@ class TestWorld {
 
   void Step() {
     terrain_->PreStep(kDt);
+    StepWorldOnly();
+  }
+  // Collision and integration without the terrain's PreStep.
+  void StepWorldOnly() {
     dSpaceCollide(space_, this, &TestWorld::Near);
     dWorldQuickStep(world_, kDt);
     dJointGroupEmpty(contacts_);

@@ -1,0 +1,72 @@
+// What runs inside the simulation loop allocates nothing once built: Terrain::PreStep, the
+// surface look-up of the near callback, CalcTruth into a sized record, ElevationMapper::Update.
+// Its own binary: it replaces the global operator new to count allocations.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "sim/elevation_map.h"
+#include "sim/terrain.h"
+#include "tests/sim/terrain_test_world.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace surefoot::sim {
+namespace {
+
+TEST(TerrainAllocation, PreStepSurfaceLookUpAndTruthAllocateNothing) {
+  testing::TestWorld w;
+  FoamFieldSpec foam;
+  foam.crushable_share = 1.0;
+  const Terrain& t = w.Build(TerrainSpec{.field = foam}, 1);
+  Terrain& terrain = w.terrain();
+  TerrainTruth truth = t.truth();  // sized here
+  w.AddBox(30.0, 0.1, 1.125, 0.0, 0.15);  // 294 N on block 1 (row 0, middle): it breaks
+  long allocations = 0;
+  int surfaces = 0;
+  for (int k = 0; k < 500; ++k) {
+    const long before = g_allocations.load();
+    terrain.PreStep(testing::kDt);
+    for (dGeomID g : t.geoms()) surfaces += t.FindSurface(g) != nullptr ? 1 : 0;
+    terrain.CalcTruth(&truth);
+    allocations += g_allocations.load() - before;
+    w.StepWorldOnly();
+  }
+  EXPECT_TRUE(truth.blocks[1].broken);
+  EXPECT_EQ(surfaces, 500 * static_cast<int>(t.geoms().size()));
+  EXPECT_EQ(allocations, 0);
+}
+
+TEST(TerrainAllocation, ElevationMapUpdateAllocatesNothing) {
+  testing::TestWorld w;
+  PlankFieldSpec planks;
+  planks.missing = {2};
+  const Terrain& t = w.Build(TerrainSpec{.field = planks}, 1);
+  ElevationMapper mapper(t, ElevationMapSettings{}, 7);
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.translation() = Eigen::Vector3d(1.5, 0.0, 0.52);
+  const long before = g_allocations.load();
+  int updates = 0;
+  for (int k = 0; k < 5; ++k) {
+    X_WB.translation().x() += 0.05;
+    updates += mapper.Update(std::chrono::milliseconds(100 * k), X_WB) ? 1 : 0;
+  }
+  const long after = g_allocations.load();
+  EXPECT_EQ(updates, 5);
+  EXPECT_EQ(after - before, 0);
+}
+
+}  // namespace
+}  // namespace surefoot::sim
