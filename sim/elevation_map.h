@@ -43,7 +43,8 @@ struct HeightGrid {
 };
 
 /// Makes the height grid from the terrain: an identity (non-copyable). Holds a reference to the
-/// terrain, which must outlive it.
+/// terrain, which must outlive it. Call Update between physics steps, on the thread that steps
+/// the world (it reads the geoms' current poses).
 class ElevationMapper {
  public:
   /// Sizes the grid from `settings` (cells per side = round(length / resolution), at least 1) and
