@@ -1,0 +1,21 @@
+# daemon: controller assembly, the real-time and lock-step schedulers, wait-free hand-offs, the
+# safety supervisor, the shared-memory state segment, sd_notify and its watchdog, signals.
+
+# The state segment's reader library, small enough for any local tool to link.
+surefoot_add_library(daemon_shm SOURCES shm_state.cc DEPS surefoot::hal)
+
+surefoot_add_library(daemon
+  SOURCES
+    daemon.cc
+    daemon_config.cc
+    lockstep_scheduler.cc
+    loop_stats.cc
+    notify.cc
+    rt_cycle.cc
+    rt_scheduler.cc
+    rt_thread.cc
+    safety_supervisor.cc
+    sequencer.cc
+    signals.cc
+    stand_up_controller.cc
+  DEPS surefoot::daemon_shm surefoot::hal Threads::Threads PkgConfig::SYSTEMD)

@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// surefootd's life around one hal::Hardware: hardware lifecycle, memory locking, the state
+/// segment, the real-time scheduler with the Sequencer on the supervisor thread, the notify
+/// protocol and its watchdog, and the controlled shutdown on SIGTERM/SIGINT.
+
+#include <optional>
+#include <string>
+
+#include "config/controller_config.h"
+#include "config/robot_config.h"
+#include "daemon/daemon_config.h"
+#include "daemon/notify.h"
+#include "daemon/rt_cycle.h"
+#include "daemon/rt_scheduler.h"
+#include "daemon/sequencer.h"
+#include "daemon/shm_state.h"
+#include "daemon/signals.h"
+#include "hal/hardware.h"
+
+namespace surefoot::daemon {
+
+/// One line for people (STATUS=, logs): mode, faults, cycle count and rt timing.
+std::string DescribeState(const DaemonState& state);
+
+/// An identity (non-copyable). The hardware must outlive it.
+class Daemon {
+ public:
+  /// Validates the configuration (no I/O); throws std::invalid_argument as RtCycle does.
+  Daemon(hal::Hardware& hardware, const config::RobotConfig& robot,
+         const config::ControllerConfig& controller, const DaemonConfig& config);
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+  /// Shuts down if still running.
+  ~Daemon();
+
+  /// Init, Configure and Activate the hardware, lock memory, create the state segment, start
+  /// the threads, wait for the first rt cycle, then READY=1 and the watchdog pings (if the
+  /// service manager asks for them). Throws std::runtime_error naming the step that failed (with
+  /// hal's last_error()); the hardware is left deactivated.
+  void Start();
+
+  /// Logs mode and fault changes (stderr, STATUS=) until SIGTERM or SIGINT arrives on
+  /// `signals`, then Shutdown (a second signal during the sit-down means damping at once).
+  /// Returns the exit code: 0, or 1 if the hardware failed to deactivate.
+  int RunUntilSignal(TerminationSignals& signals);
+
+  /// STOPPING=1, the controlled sit-down (or damping; an e-stop if it does not end within the
+  /// sit-down time and a margin), then stops the threads and deactivates the hardware. Returns
+  /// false if deactivation failed. `signals` (may be null): a signal during the sit-down damps.
+  bool Shutdown(TerminationSignals* signals = nullptr);
+
+  /// Precondition: Start succeeded.
+  RtScheduler& scheduler() { return *scheduler_; }
+
+ private:
+  void ReportChanges();
+
+  hal::Hardware& hardware_;
+  DaemonConfig config_;
+  SchedulerPeriods periods_;
+  RtCycle cycle_;
+  Sequencer sequencer_;
+  std::optional<ShmStateWriter> segment_;
+  std::optional<RtScheduler> scheduler_;
+  std::optional<WatchdogPinger> watchdog_;
+  bool running_ = false;
+  ControlMode reported_mode_ = ControlMode::kDamping;
+  std::uint32_t reported_faults_ = 0;
+};
+
+}  // namespace surefoot::daemon

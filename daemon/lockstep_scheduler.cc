@@ -1,0 +1,46 @@
+#include "daemon/lockstep_scheduler.h"
+
+#include <cstdlib>
+
+#include "daemon/rt_thread.h"
+
+namespace surefoot::daemon {
+
+LockStepScheduler::LockStepScheduler(RtCycle& cycle, const SchedulerPeriods& periods,
+                                     PlanningComponent* planner, SupervisorComponent* supervisor,
+                                     std::optional<std::chrono::nanoseconds> planning_latency)
+    : cycle_(cycle),
+      periods_(periods),
+      planner_(planner),
+      supervisor_(supervisor),
+      planning_latency_(planning_latency) {}
+
+const DaemonState& LockStepScheduler::Tick(std::chrono::nanoseconds now) {
+  if (!started_) {
+    started_ = true;
+    next_supervisor_ = now;
+    next_planning_ = now;
+  } else if (now <= last_tick_) {
+    std::abort();  // simulated time must advance: a programmer error
+  }
+  last_tick_ = now;
+
+  if (supervisor_ != nullptr && now >= next_supervisor_) {
+    supervisor_->Step(cycle_.state(), &intent_);
+    while (next_supervisor_ <= now) next_supervisor_ += periods_.supervisor;
+  }
+  if (pending_plan_at_ && now >= *pending_plan_at_) {
+    planner_->Publish();
+    pending_plan_at_.reset();
+  }
+  const DaemonState& state = cycle_.Step(now, intent_, estops_, LoopTiming{});
+  if (planner_ != nullptr && !pending_plan_at_ && now >= next_planning_) {
+    const std::chrono::nanoseconds started = MonotonicNow();
+    planner_->Step(state);
+    pending_plan_at_ = now + planning_latency_.value_or(MonotonicNow() - started);
+    while (next_planning_ <= now) next_planning_ += periods_.mpc;
+  }
+  return state;
+}
+
+}  // namespace surefoot::daemon

@@ -1,0 +1,58 @@
+#pragma once
+/// @file
+/// The deterministic lock-step scheduler: the same RtCycle and components as the real-time
+/// scheduler, called in a fixed order in simulated time, for headless runs. A plan takes effect
+/// after a latency (by default the measured solve time of its Step), so a run stays honest about
+/// computation time.
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+
+#include "daemon/components.h"
+#include "daemon/rt_cycle.h"
+#include "daemon/rt_scheduler.h"
+
+namespace surefoot::daemon {
+
+/// An identity (non-copyable). The cycle and components must outlive it.
+class LockStepScheduler {
+ public:
+  /// `planner` and `supervisor` may be null. `planning_latency`: how long after its Step a plan
+  /// is published; nullopt = the wall-clock time that Step took (a fixed value makes runs
+  /// repeatable bit for bit).
+  LockStepScheduler(RtCycle& cycle, const SchedulerPeriods& periods, PlanningComponent* planner,
+                    SupervisorComponent* supervisor,
+                    std::optional<std::chrono::nanoseconds> planning_latency = std::nullopt);
+  LockStepScheduler(const LockStepScheduler&) = delete;
+  LockStepScheduler& operator=(const LockStepScheduler&) = delete;
+
+  /// One rt cycle at simulated time `now`, in this order: the supervisor (when due), the
+  /// publication of a plan whose latency has passed, the rt cycle, planning (when due and no
+  /// plan is still pending, as a busy mpc thread would). The caller advances the world between
+  /// calls, normally by one rt period. Precondition: `now` increases from call to call.
+  const DaemonState& Tick(std::chrono::nanoseconds now);
+
+  /// Damping at once, latched until a reset (takes effect at the next Tick).
+  void RequestEStop() { ++estops_; }
+
+  const DaemonState& state() const { return cycle_.state(); }
+  std::chrono::nanoseconds rt_period() const { return periods_.rt; }
+
+ private:
+  RtCycle& cycle_;
+  SchedulerPeriods periods_;
+  PlanningComponent* planner_;
+  SupervisorComponent* supervisor_;
+  std::optional<std::chrono::nanoseconds> planning_latency_;
+
+  bool started_ = false;
+  std::chrono::nanoseconds last_tick_{0};
+  std::chrono::nanoseconds next_supervisor_{0};
+  std::chrono::nanoseconds next_planning_{0};
+  std::optional<std::chrono::nanoseconds> pending_plan_at_;
+  OperatorIntent intent_;
+  std::uint64_t estops_ = 0;
+};
+
+}  // namespace surefoot::daemon

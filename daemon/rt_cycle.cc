@@ -1,0 +1,133 @@
+#include "daemon/rt_cycle.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace surefoot::daemon {
+namespace {
+
+// Throws if `pose` (named `field`) leaves the joint limits of `robot`.
+void RequireInsideLimits(const config::RobotConfig& robot, const JointArray& pose,
+                         const char* field) {
+  for (std::size_t j = 0; j < pose.size(); ++j) {
+    const auto& joint = robot.joints[j];
+    if (pose[j] >= joint.lower && pose[j] <= joint.upper) continue;
+    std::ostringstream message;
+    message << field << "[" << j << "] = " << pose[j] << " rad is outside the limits of joint "
+            << j << (joint.name.empty() ? "" : " (" + joint.name + ")") << ": [" << joint.lower
+            << ", " << joint.upper << "]";
+    throw std::invalid_argument(message.str());
+  }
+}
+
+std::chrono::nanoseconds PositiveSeconds(double seconds, const char* field) {
+  if (!(seconds > 0.0 && std::isfinite(seconds))) {
+    std::ostringstream message;
+    message << field << " = " << seconds << " is out of range: > 0 s";
+    throw std::invalid_argument(message.str());
+  }
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(seconds));
+}
+
+}  // namespace
+
+std::string_view ToString(ControlMode mode) {
+  switch (mode) {
+    case ControlMode::kDamping: return "damping";
+    case ControlMode::kStandingUp: return "standing up";
+    case ControlMode::kStanding: return "standing";
+    case ControlMode::kSittingDown: return "sitting down";
+  }
+  return "unknown";
+}
+
+std::string_view ToString(Request request) {
+  switch (request) {
+    case Request::kNone: return "none";
+    case Request::kDamp: return "damp";
+    case Request::kStand: return "stand";
+    case Request::kSitDown: return "sit down";
+  }
+  return "unknown";
+}
+
+RtCycle::RtCycle(hal::Hardware& hardware, const config::RobotConfig& robot,
+                 const config::ControllerConfig& controller, const DaemonConfig& daemon)
+    : hardware_(hardware),
+      safety_(robot, daemon.safety, controller.stand_up.damping_kd),
+      stand_up_(controller.stand_up),
+      nominal_stance_(robot.nominal_stance),
+      sit_pose_(daemon.sit_pose),
+      stand_up_duration_(PositiveSeconds(controller.stand_up.duration_s, "stand_up.duration_s")),
+      sit_down_duration_(daemon.sit_down_duration) {
+  ValidateDaemonConfig(daemon);
+  RequireInsideLimits(robot, nominal_stance_, "robot.nominal_stance");
+  RequireInsideLimits(robot, sit_pose_, "daemon.sit_pose");
+}
+
+void RtCycle::Apply(Request request, std::chrono::nanoseconds now) {
+  const bool up = state_.mode == ControlMode::kStandingUp || state_.mode == ControlMode::kStanding;
+  switch (request) {
+    case Request::kNone:
+      break;
+    case Request::kDamp:
+      state_.mode = ControlMode::kDamping;
+      break;
+    case Request::kStand:
+      if (!up && stand_up_.Start(state_.measured, nominal_stance_, stand_up_duration_, now)) {
+        state_.mode = ControlMode::kStandingUp;
+      }
+      break;
+    case Request::kSitDown:
+      if (up) {
+        state_.mode = stand_up_.Start(state_.measured, sit_pose_, sit_down_duration_, now)
+                          ? ControlMode::kSittingDown
+                          : ControlMode::kDamping;
+      }
+      break;
+  }
+}
+
+const DaemonState& RtCycle::Step(std::chrono::nanoseconds now, const OperatorIntent& intent,
+                                 std::uint64_t estops, const LoopTiming& timing) {
+  ++state_.cycle;
+  state_.time = now;
+  state_.timing = timing;
+  state_.read_status = hardware_.Read(&state_.measured);
+
+  const SafetyRequests requests{estops != seen_estops_, intent.resets != seen_resets_};
+  seen_estops_ = estops;
+  seen_resets_ = intent.resets;
+  // state_.write_status still holds the previous cycle's Write result here.
+  const SafetyStatus& safety =
+      safety_.Check(state_.measured, state_.read_status, state_.write_status, requests);
+
+  const bool new_request = intent.sequence != state_.applied_intent;
+  state_.applied_intent = intent.sequence;
+  if (safety.damping) {
+    state_.mode = ControlMode::kDamping;  // requests made during a fault are dropped
+  } else if (new_request) {
+    Apply(intent.request, now);
+  }
+  if (state_.mode == ControlMode::kStandingUp && stand_up_.Done(now)) {
+    state_.mode = ControlMode::kStanding;
+  } else if (state_.mode == ControlMode::kSittingDown && stand_up_.Done(now)) {
+    state_.mode = ControlMode::kDamping;
+  }
+
+  if (state_.mode == ControlMode::kDamping) {
+    state_.command = safety_.damping_command();
+  } else {
+    stand_up_.Step(now, &state_.command);
+  }
+  state_.command.stamp = now;
+  state_.safety = safety_.Filter(&state_.command);
+  if (state_.safety.damping) state_.mode = ControlMode::kDamping;  // a bad command latched
+  state_.write_status = hardware_.Write(state_.command);
+  return state_;
+}
+
+}  // namespace surefoot::daemon

@@ -1,0 +1,86 @@
+#pragma once
+/// @file
+/// The real-time scheduler: the `rt` thread runs the RtCycle on absolute deadlines; an `mpc`
+/// thread runs a PlanningComponent and a `supervisor` thread a SupervisorComponent, each only if
+/// one is given. Hand-offs are single-writer and wait-free: the rt thread publishes its state in
+/// a SeqLock (and the shared-memory segment), the supervisor thread its OperatorIntent in a
+/// TripleBuffer; e-stops are an atomic counter any thread may bump. The rt thread never waits
+/// on another thread.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+
+#include "config/controller_config.h"
+#include "daemon/components.h"
+#include "daemon/daemon_config.h"
+#include "daemon/rt_cycle.h"
+#include "daemon/rt_thread.h"
+#include "daemon/shm_state.h"
+#include "daemon/wait_free.h"
+
+namespace surefoot::daemon {
+
+/// Periods of the three loops: a value.
+struct SchedulerPeriods {
+  std::chrono::nanoseconds rt{0};
+  std::chrono::nanoseconds mpc{0};
+  std::chrono::nanoseconds supervisor{0};
+};
+
+/// From loops.wbc_rate_hz, loops.mpc_rate_hz and daemon.supervisor_rate_hz. Throws
+/// std::invalid_argument naming the field if a rate is outside (0, 10000] Hz.
+SchedulerPeriods PeriodsOf(const config::LoopConfig& loops, const DaemonConfig& daemon);
+
+/// An identity (non-copyable). The cycle, components and segment must outlive it.
+class RtScheduler {
+ public:
+  /// `planner`, `supervisor` and `segment` may be null: no mpc thread, no supervisor thread (the
+  /// intent stays the default one), no shared-memory state.
+  RtScheduler(RtCycle& cycle, const DaemonConfig& config, const SchedulerPeriods& periods,
+              PlanningComponent* planner, SupervisorComponent* supervisor,
+              ShmStateWriter* segment);
+  RtScheduler(const RtScheduler&) = delete;
+  RtScheduler& operator=(const RtScheduler&) = delete;
+  ~RtScheduler();
+
+  /// Starts the threads (once). Precondition: the cycle's hardware is active.
+  void Start();
+  /// Asks every thread to end after its current cycle and joins them.
+  void Stop();
+
+  /// Any thread: a consistent copy of the rt loop's latest state (lock-free, may retry).
+  void ReadState(DaemonState* out) const noexcept { state_.Read(out); }
+  /// Any thread: rt cycles completed so far (the watchdog's sign of life).
+  std::uint64_t cycles() const noexcept { return cycles_.load(std::memory_order_acquire); }
+  /// Any thread: damping at once, latched until a reset.
+  void RequestEStop() noexcept { estops_.fetch_add(1, std::memory_order_acq_rel); }
+  /// Any thread: the mpc loop's timing (zero without a planner).
+  LoopTiming ReadMpcTiming() const noexcept;
+
+  const ThreadSetup& rt_setup() const { return rt_thread_.setup(); }
+
+ private:
+  void RunRt();
+  void RunMpc();
+  void RunSupervisor();
+
+  RtCycle& cycle_;
+  DaemonConfig config_;
+  SchedulerPeriods periods_;
+  PlanningComponent* planner_;
+  SupervisorComponent* supervisor_;
+  ShmStateWriter* segment_;
+
+  std::atomic<bool> running_{false};
+  std::atomic<std::uint64_t> cycles_{0};
+  std::atomic<std::uint64_t> estops_{0};
+  SeqLock<DaemonState> state_;
+  SeqLock<LoopTiming> mpc_timing_;
+  TripleBuffer<OperatorIntent> intent_;
+  RtThread rt_thread_;
+  RtThread mpc_thread_;
+  RtThread supervisor_thread_;
+};
+
+}  // namespace surefoot::daemon
