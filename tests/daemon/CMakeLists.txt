@@ -1,0 +1,27 @@
+# daemon tests (label daemon). fake_hardware.cc is a joint-level hal::Hardware test double.
+add_library(surefoot_daemon_testing STATIC fake_hardware.cc)
+target_link_libraries(surefoot_daemon_testing PUBLIC surefoot::daemon)
+target_include_directories(surefoot_daemon_testing PUBLIC ${SUREFOOT_SOURCE_ROOT})
+surefoot_target_defaults(surefoot_daemon_testing)
+
+foreach(test wait_free loop_stats rt_thread safety_supervisor rt_cycle lockstep_scheduler
+             rt_scheduler notify daemon)
+  surefoot_add_gtest(daemon_${test}_test SOURCES ${test}_test.cc
+    DEPS surefoot_daemon_testing LABELS daemon)
+endforeach()
+
+# The state segment, read by a second process.
+add_executable(shm_reader_probe shm_reader_probe.cc)
+target_link_libraries(shm_reader_probe PRIVATE surefoot::daemon)
+target_include_directories(shm_reader_probe PRIVATE ${SUREFOOT_SOURCE_ROOT})
+surefoot_target_defaults(shm_reader_probe)
+surefoot_add_gtest(daemon_shm_state_test SOURCES shm_state_test.cc DEPS surefoot::daemon
+  LABELS daemon)
+target_compile_definitions(daemon_shm_state_test PRIVATE
+  SHM_READER_PROBE="$<TARGET_FILE:shm_reader_probe>")
+add_dependencies(daemon_shm_state_test shm_reader_probe)
+
+# Counts allocations and locks on the rt thread (replaces operator new, interposes malloc and
+# the pthread lock functions in this binary only).
+surefoot_add_gtest(daemon_rt_alloc_test SOURCES rt_alloc_test.cc
+  DEPS surefoot_daemon_testing ${CMAKE_DL_LIBS} LABELS daemon)

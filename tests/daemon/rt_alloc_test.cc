@@ -1,0 +1,343 @@
+// The rt cycle allocates nothing and takes no lock once active, over thousands of cycles.
+//
+// This test binary counts, on threads that have switched counting on:
+// - allocations: a replaced global operator new, and (outside sanitizer builds, whose runtime
+//   owns malloc) malloc, calloc and realloc interposed in front of glibc's;
+// - locks: pthread mutex, rwlock, condition-variable, spinlock and semaphore waits, interposed
+//   in front of glibc's by symbol (the executable's definitions win over libc's, also for calls
+//   from libstdc++), forwarding to the real ones found with dlsym(RTLD_NEXT).
+// The rt thread switches counting on from inside hal Read once the loop is active, so every
+// instruction of the rt loop after that (cycle, hand-offs, segment, timer) is counted.
+
+#include <dlfcn.h>
+#include <gtest/gtest.h>
+#include <pthread.h>
+#include <semaphore.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <mutex>
+#include <new>
+#include <thread>
+#include <vector>
+
+#include "daemon/rt_cycle.h"
+#include "daemon/rt_scheduler.h"
+#include "daemon/shm_state.h"
+#include "tests/daemon/fake_hardware.h"
+
+namespace {
+
+std::atomic<long> g_allocations{0};
+std::atomic<long> g_locks{0};
+thread_local bool t_counting = false;
+
+void CountAllocation() {
+  if (t_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
+void CountLock() {
+  if (t_counting) g_locks.fetch_add(1, std::memory_order_relaxed);
+}
+
+}  // namespace
+
+// ---- allocation counting ----
+void* operator new(std::size_t size) {
+  CountAllocation();
+  if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+  CountAllocation();
+  if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
+  throw std::bad_alloc();
+}
+void* operator new(std::size_t size, std::align_val_t align) {
+  CountAllocation();
+  const auto alignment = static_cast<std::size_t>(align);
+  if (void* memory = std::aligned_alloc(alignment, (size + alignment - 1) / alignment * alignment)) {
+    return memory;
+  }
+  throw std::bad_alloc();
+}
+void operator delete(void* memory) noexcept { std::free(memory); }
+void operator delete[](void* memory) noexcept { std::free(memory); }
+void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
+void operator delete[](void* memory, std::size_t) noexcept { std::free(memory); }
+void operator delete(void* memory, std::align_val_t) noexcept { std::free(memory); }
+void operator delete(void* memory, std::size_t, std::align_val_t) noexcept { std::free(memory); }
+
+#if !defined(__SANITIZE_ADDRESS__)
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* memory, std::size_t size);
+
+void* malloc(std::size_t size) {
+  CountAllocation();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  CountAllocation();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* memory, std::size_t size) {
+  CountAllocation();
+  return __libc_realloc(memory, size);
+}
+}
+#endif
+
+// ---- lock counting ----
+namespace {
+
+// The real functions, resolved at start-up (and lazily, for calls before that): no guarded
+// local statics here, since a static's guard may itself take a lock.
+enum RealFunction {
+  kMutexLock, kMutexTrylock, kMutexTimedlock, kRwlockRdlock, kRwlockWrlock, kSpinLock,
+  kCondWait, kCondTimedwait, kSemWait, kNumRealFunctions
+};
+constexpr const char* kRealNames[kNumRealFunctions] = {
+    "pthread_mutex_lock", "pthread_mutex_trylock", "pthread_mutex_timedlock",
+    "pthread_rwlock_rdlock", "pthread_rwlock_wrlock", "pthread_spin_lock",
+    "pthread_cond_wait", "pthread_cond_timedwait", "sem_wait"};
+std::atomic<void*> g_real[kNumRealFunctions] = {};
+
+template <typename Function>
+Function Real(RealFunction which) {
+  void* function = g_real[which].load(std::memory_order_relaxed);
+  if (function == nullptr) {
+    function = dlsym(RTLD_NEXT, kRealNames[which]);
+    g_real[which].store(function, std::memory_order_relaxed);
+  }
+  return reinterpret_cast<Function>(function);
+}
+
+[[gnu::constructor]] void ResolveRealFunctions() {
+  for (int i = 0; i < kNumRealFunctions; ++i) Real<void*>(static_cast<RealFunction>(i));
+}
+
+}  // namespace
+
+extern "C" {
+int pthread_mutex_lock(pthread_mutex_t* mutex) noexcept {
+  CountLock();
+  return Real<int (*)(pthread_mutex_t*)>(kMutexLock)(mutex);
+}
+int pthread_mutex_trylock(pthread_mutex_t* mutex) noexcept {
+  CountLock();
+  return Real<int (*)(pthread_mutex_t*)>(kMutexTrylock)(mutex);
+}
+int pthread_mutex_timedlock(pthread_mutex_t* mutex, const timespec* until) noexcept {
+  CountLock();
+  return Real<int (*)(pthread_mutex_t*, const timespec*)>(kMutexTimedlock)(mutex, until);
+}
+int pthread_rwlock_rdlock(pthread_rwlock_t* lock) noexcept {
+  CountLock();
+  return Real<int (*)(pthread_rwlock_t*)>(kRwlockRdlock)(lock);
+}
+int pthread_rwlock_wrlock(pthread_rwlock_t* lock) noexcept {
+  CountLock();
+  return Real<int (*)(pthread_rwlock_t*)>(kRwlockWrlock)(lock);
+}
+int pthread_spin_lock(pthread_spinlock_t* lock) noexcept {
+  CountLock();
+  return Real<int (*)(pthread_spinlock_t*)>(kSpinLock)(lock);
+}
+int pthread_cond_wait(pthread_cond_t* cond, pthread_mutex_t* mutex) {
+  CountLock();
+  return Real<int (*)(pthread_cond_t*, pthread_mutex_t*)>(kCondWait)(cond, mutex);
+}
+int pthread_cond_timedwait(pthread_cond_t* cond, pthread_mutex_t* mutex, const timespec* until) {
+  CountLock();
+  return Real<int (*)(pthread_cond_t*, pthread_mutex_t*, const timespec*)>(kCondTimedwait)(
+      cond, mutex, until);
+}
+int sem_wait(sem_t* semaphore) {
+  CountLock();
+  return Real<int (*)(sem_t*)>(kSemWait)(semaphore);
+}
+}
+
+namespace surefoot::daemon {
+namespace {
+
+using std::chrono::milliseconds;
+
+struct Counts {
+  long allocations;
+  long locks;
+};
+
+Counts CountsNow() { return {g_allocations.load(), g_locks.load()}; }
+
+// The counters can fail: an allocation and a lock inside a counting scope are seen.
+TEST(RtAllocationTest, CountersSeeAnAllocationAndALock) {
+  std::mutex mutex;
+  const Counts before = CountsNow();
+  t_counting = true;
+  {
+    std::vector<int> values(16, 1);
+    std::lock_guard<std::mutex> lock(mutex);
+    values.push_back(2);
+  }
+  t_counting = false;
+  const Counts after = CountsNow();
+  EXPECT_GE(after.allocations - before.allocations, 2);
+  EXPECT_EQ(after.locks - before.locks, 1);
+}
+
+// A script of operator requests over the cycles, so that the counted cycles go through every
+// branch: stand-up, hold, e-stop, requests dropped while latched, reset, a silent joint, a
+// sit-down and damping.
+struct Script {
+  OperatorIntent intent;
+  std::uint64_t estops = 0;
+  void At(std::uint64_t cycle, testing::FakeHardware& hardware) {
+    auto ask = [&](Request request) {
+      ++intent.sequence;
+      intent.request = request;
+    };
+    switch (cycle % 2000) {
+      case 1: ask(Request::kStand); break;
+      case 500: ++estops; break;
+      case 600: ask(Request::kStand); break;  // dropped: latched
+      case 700: ++intent.resets; ask(Request::kStand); break;
+      case 1200: hardware.SetSilentJoints(1u << 3); break;
+      case 1250: hardware.SetSilentJoints(0); ++intent.resets; ask(Request::kStand); break;
+      case 1700: ask(Request::kSitDown); break;
+      case 1900: ask(Request::kDamp); break;
+      default: break;
+    }
+  }
+};
+
+TEST(RtAllocationTest, RtCycleAllocatesNothingAndLocksNothingOverTenThousandCycles) {
+  testing::FakeHardware hardware(testing::LyingPose(), milliseconds(1));
+  hardware.Init();
+  hardware.Configure();
+  hardware.Activate();
+  RtCycle cycle(hardware, testing::TestRobotConfig(), testing::TestControllerConfig(),
+                testing::TestDaemonConfig());
+  ShmStateWriter segment("/surefoot-test-alloc-" + std::to_string(getpid()));
+  SeqLock<DaemonState> published;
+  LoopStats stats;
+  stats.period = milliseconds(1);
+  Script script;
+  std::vector<ControlMode> modes_seen;
+  modes_seen.reserve(16);
+  bool faulted = false;
+
+  const Counts before = CountsNow();
+  for (std::uint64_t c = 1; c <= 10000; ++c) {
+    t_counting = true;
+    script.At(c, hardware);
+    stats.cycle_time.Record(std::chrono::microseconds(c % 97));
+    const DaemonState& state =
+        cycle.Step(std::chrono::milliseconds(c), script.intent, script.estops, stats.Summarize());
+    published.Write(state);
+    segment.Write(state);
+    t_counting = false;
+    if (modes_seen.empty() || modes_seen.back() != state.mode) modes_seen.push_back(state.mode);
+    faulted = faulted || state.safety.damping;
+  }
+  const Counts after = CountsNow();
+  EXPECT_EQ(after.allocations - before.allocations, 0);
+  EXPECT_EQ(after.locks - before.locks, 0);
+  EXPECT_TRUE(faulted);
+  EXPECT_GE(modes_seen.size(), 12u) << "the script should have moved through the modes";
+}
+
+// hal decorator that switches counting on for the rt thread once `armed`, and counts the
+// cycles it saw armed.
+class CountingHardware final : public hal::Hardware {
+ public:
+  explicit CountingHardware(hal::Hardware& inner) : inner_(inner) {}
+  hal::TransitionStatus Init() override { return inner_.Init(); }
+  hal::TransitionStatus Configure() override { return inner_.Configure(); }
+  hal::TransitionStatus Activate() override { return inner_.Activate(); }
+  hal::TransitionStatus Deactivate() override { return inner_.Deactivate(); }
+  hal::CycleStatus Read(hal::RobotState* state) override {
+    t_counting = armed.load(std::memory_order_acquire);
+    if (t_counting) armed_reads.fetch_add(1, std::memory_order_relaxed);
+    return inner_.Read(state);
+  }
+  hal::CycleStatus Write(const hal::RobotCommand& command) override {
+    return inner_.Write(command);
+  }
+  hal::Lifecycle lifecycle() const override { return inner_.lifecycle(); }
+  std::string last_error() const override { return inner_.last_error(); }
+
+  std::atomic<bool> armed{false};
+  std::atomic<long> armed_reads{0};
+
+ private:
+  hal::Hardware& inner_;
+};
+
+// Drives the script from the supervisor thread (its own allocations are not counted).
+class ScriptedSupervisor final : public SupervisorComponent {
+ public:
+  ScriptedSupervisor(RtScheduler** scheduler, testing::FakeHardware& hardware)
+      : scheduler_(scheduler), hardware_(hardware) {}
+  void Step(const DaemonState& state, OperatorIntent* intent) override {
+    const std::uint64_t phase = state.cycle / 250;  // the supervisor runs every 20 ms
+    if (phase == last_phase_) return;
+    last_phase_ = phase;
+    auto ask = [&](Request request) {
+      ++intent->sequence;
+      intent->request = request;
+    };
+    switch (phase % 8) {
+      case 0: ask(Request::kStand); break;
+      case 2: (*scheduler_)->RequestEStop(); break;
+      case 3: ++intent->resets; ask(Request::kStand); break;
+      case 5: hardware_.SetSilentJoints(1u << 8); break;
+      case 6: hardware_.SetSilentJoints(0); ++intent->resets; ask(Request::kSitDown); break;
+      default: break;
+    }
+  }
+
+ private:
+  RtScheduler** scheduler_;
+  testing::FakeHardware& hardware_;
+  std::uint64_t last_phase_ = ~std::uint64_t{0};
+};
+
+TEST(RtAllocationTest, RtThreadAllocatesNothingAndLocksNothingOverThousandsOfCycles) {
+  testing::FakeHardware fake(testing::LyingPose(), milliseconds(1));
+  CountingHardware hardware(fake);
+  hardware.Init();
+  hardware.Configure();
+  hardware.Activate();
+  config::ControllerConfig controller = testing::TestControllerConfig();
+  controller.loops.wbc_rate_hz = 1000.0;
+  const DaemonConfig config = testing::TestDaemonConfig();
+  RtCycle cycle(hardware, testing::TestRobotConfig(), controller, config);
+  ShmStateWriter segment("/surefoot-test-alloc-rt-" + std::to_string(getpid()));
+  RtScheduler* scheduler_pointer = nullptr;
+  ScriptedSupervisor supervisor(&scheduler_pointer, fake);
+  RtScheduler scheduler(cycle, config, PeriodsOf(controller.loops, config), nullptr, &supervisor,
+                        &segment);
+  scheduler_pointer = &scheduler;
+
+  scheduler.Start();
+  while (scheduler.cycles() < 20) std::this_thread::sleep_for(milliseconds(1));
+  const Counts before = CountsNow();
+  hardware.armed.store(true, std::memory_order_release);
+  while (hardware.armed_reads.load() < 3000) std::this_thread::sleep_for(milliseconds(10));
+  const Counts after = CountsNow();
+  hardware.armed.store(false, std::memory_order_release);
+  scheduler.Stop();
+
+  EXPECT_EQ(after.allocations - before.allocations, 0);
+  EXPECT_EQ(after.locks - before.locks, 0);
+  DaemonState state;
+  scheduler.ReadState(&state);
+  EXPECT_GE(state.cycle, 3000u);
+}
+
+}  // namespace
+}  // namespace surefoot::daemon
