@@ -2,7 +2,7 @@
 # safety supervisor, the shared-memory state segment, sd_notify and its watchdog, signals.
 
 # The state segment's reader library, small enough for any local tool to link.
-surefoot_add_library(daemon_shm SOURCES shm_state.cc DEPS surefoot::hal)
+surefoot_add_library(daemon_shm SOURCES shm_state.cc DEPS surefoot::hal surefoot::config)
 
 surefoot_add_library(daemon
   SOURCES
@@ -18,4 +18,4 @@ surefoot_add_library(daemon
     sequencer.cc
     signals.cc
     stand_up_controller.cc
-  DEPS surefoot::daemon_shm surefoot::hal Threads::Threads PkgConfig::SYSTEMD)
+  DEPS surefoot::daemon_shm surefoot::hal surefoot::config Threads::Threads PkgConfig::SYSTEMD)

@@ -52,7 +52,7 @@ Daemon::Daemon(hal::Hardware& hardware, const config::RobotConfig& robot,
     : hardware_(hardware),
       config_(config),
       periods_(PeriodsOf(controller.loops, config)),
-      cycle_(hardware, robot, controller, config),
+      cycle_(robot, controller, config),
       sequencer_(config.stand_on_start) {}
 
 Daemon::~Daemon() { Shutdown(); }
@@ -69,7 +69,7 @@ void Daemon::Start() {
   if (!config_.state_segment.empty()) segment_.emplace(config_.state_segment);
   require(hardware_.Activate(), "activate");
   try {
-    scheduler_.emplace(cycle_, config_, periods_, nullptr, &sequencer_,
+    scheduler_.emplace(hardware_, cycle_, config_, periods_, nullptr, &sequencer_,
                        segment_ ? &*segment_ : nullptr);
     scheduler_->Start();
     if (!WaitFor([this] { return scheduler_->cycles() > 0; }, std::chrono::seconds(2))) {

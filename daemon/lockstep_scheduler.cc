@@ -15,7 +15,9 @@ LockStepScheduler::LockStepScheduler(RtCycle& cycle, const SchedulerPeriods& per
       supervisor_(supervisor),
       planning_latency_(planning_latency) {}
 
-const DaemonState& LockStepScheduler::Tick(std::chrono::nanoseconds now) {
+const DaemonState& LockStepScheduler::Tick(std::chrono::nanoseconds now,
+                                           const hal::RobotState& measured,
+                                           hal::CycleStatus read_status) {
   if (!started_) {
     started_ = true;
     next_supervisor_ = now;
@@ -33,7 +35,7 @@ const DaemonState& LockStepScheduler::Tick(std::chrono::nanoseconds now) {
     planner_->Publish();
     pending_plan_at_.reset();
   }
-  const DaemonState& state = cycle_.Step(now, intent_, estops_, LoopTiming{});
+  const DaemonState& state = cycle_.Step(now, measured, read_status, intent_, estops_, LoopTiming{});
   if (planner_ != nullptr && !pending_plan_at_ && now >= next_planning_) {
     const std::chrono::nanoseconds started = MonotonicNow();
     planner_->Step(state);

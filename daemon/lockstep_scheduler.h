@@ -27,11 +27,15 @@ class LockStepScheduler {
   LockStepScheduler(const LockStepScheduler&) = delete;
   LockStepScheduler& operator=(const LockStepScheduler&) = delete;
 
-  /// One rt cycle at simulated time `now`, in this order: the supervisor (when due), the
-  /// publication of a plan whose latency has passed, the rt cycle, planning (when due and no
-  /// plan is still pending, as a busy mpc thread would). The caller advances the world between
-  /// calls, normally by one rt period. Precondition: `now` increases from call to call.
-  const DaemonState& Tick(std::chrono::nanoseconds now);
+  /// One rt cycle at simulated time `now` on `measured` (what hal Read returned, with
+  /// `read_status`), in this order: the supervisor (when due), the publication of a plan whose
+  /// latency has passed, the rt cycle, planning (when due and no plan is still pending, as a
+  /// busy mpc thread would). The caller writes the returned state's `command` (and may report
+  /// the result with RecordWrite), then advances the world, normally by one rt period.
+  /// Precondition: `now` increases from call to call.
+  const DaemonState& Tick(std::chrono::nanoseconds now, const hal::RobotState& measured,
+                          hal::CycleStatus read_status = hal::CycleStatus::kOk);
+  void RecordWrite(hal::CycleStatus status) { cycle_.RecordWrite(status); }
 
   /// Damping at once, latched until a reset (takes effect at the next Tick).
   void RequestEStop() { ++estops_; }

@@ -54,17 +54,16 @@ std::string_view ToString(Request request) {
   return "unknown";
 }
 
-RtCycle::RtCycle(hal::Hardware& hardware, const config::RobotConfig& robot,
-                 const config::ControllerConfig& controller, const DaemonConfig& daemon)
-    : hardware_(hardware),
-      safety_(robot, daemon.safety, controller.stand_up.damping_kd),
+RtCycle::RtCycle(const config::RobotConfig& robot, const config::ControllerConfig& controller,
+                 const DaemonConfig& daemon)
+    : safety_(robot, daemon.safety, controller.stand_up.damping_kd),
       stand_up_(controller.stand_up),
       nominal_stance_(robot.nominal_stance),
       sit_pose_(daemon.sit_pose),
       stand_up_duration_(PositiveSeconds(controller.stand_up.duration_s, "stand_up.duration_s")),
       sit_down_duration_(daemon.sit_down_duration) {
   ValidateDaemonConfig(daemon);
-  RequireInsideLimits(robot, nominal_stance_, "robot.nominal_stance");
+  // The nominal stance is checked by LoadRobotConfig; the sit pose is the daemon's own.
   RequireInsideLimits(robot, sit_pose_, "daemon.sit_pose");
 }
 
@@ -91,12 +90,14 @@ void RtCycle::Apply(Request request, std::chrono::nanoseconds now) {
   }
 }
 
-const DaemonState& RtCycle::Step(std::chrono::nanoseconds now, const OperatorIntent& intent,
+const DaemonState& RtCycle::Step(std::chrono::nanoseconds now, const hal::RobotState& measured,
+                                 hal::CycleStatus read_status, const OperatorIntent& intent,
                                  std::uint64_t estops, const LoopTiming& timing) {
   ++state_.cycle;
   state_.time = now;
   state_.timing = timing;
-  state_.read_status = hardware_.Read(&state_.measured);
+  state_.measured = measured;
+  state_.read_status = read_status;
 
   const SafetyRequests requests{estops != seen_estops_, intent.resets != seen_resets_};
   seen_estops_ = estops;
@@ -126,8 +127,16 @@ const DaemonState& RtCycle::Step(std::chrono::nanoseconds now, const OperatorInt
   state_.command.stamp = now;
   state_.safety = safety_.Filter(&state_.command);
   if (state_.safety.damping) state_.mode = ControlMode::kDamping;  // a bad command latched
-  state_.write_status = hardware_.Write(state_.command);
   return state_;
+}
+
+const DaemonState& RunHalCycle(hal::Hardware& hardware, hal::RobotState* measured, RtCycle& cycle,
+                               std::chrono::nanoseconds now, const OperatorIntent& intent,
+                               std::uint64_t estops, const LoopTiming& timing) {
+  const hal::CycleStatus read_status = hardware.Read(measured);
+  const DaemonState& state = cycle.Step(now, *measured, read_status, intent, estops, timing);
+  cycle.RecordWrite(hardware.Write(state.command));
+  return state;
 }
 
 }  // namespace surefoot::daemon

@@ -1,10 +1,11 @@
 #pragma once
 /// @file
 /// The controller assembly of one rt cycle, the same under the real-time scheduler and under
-/// lock-step: hal Read -> safety check -> controller -> safety filter -> hal Write. Until the WBC
-/// exists the controller is the staged stand-up (StandUpController towards the nominal stance,
-/// then hold), the controlled sit-down (towards DaemonConfig::sit_pose, then damping) and
-/// damping.
+/// lock-step: a pure step from the cycle's measurement to its command (safety check ->
+/// controller -> safety filter); `RunHalCycle` wires it between hal Read and hal Write. Until the
+/// WBC exists the controller is the staged stand-up (StandUpController towards the nominal
+/// stance, then hold), the controlled sit-down (towards DaemonConfig::sit_pose, then damping)
+/// and damping.
 
 #include <chrono>
 #include <cstdint>
@@ -19,30 +20,33 @@
 
 namespace surefoot::daemon {
 
-/// An identity (non-copyable): it drives one Hardware, which must outlive it.
+/// An identity (non-copyable): the controller's state from cycle to cycle.
 class RtCycle {
  public:
   /// Throws std::invalid_argument, naming the field, the value and the allowed range, if the
-  /// nominal stance or the sit pose lies outside the joint limits, stand_up.duration_s or the
-  /// sit-down duration is not positive, or a config is otherwise invalid.
-  RtCycle(hal::Hardware& hardware, const config::RobotConfig& robot,
-          const config::ControllerConfig& controller, const DaemonConfig& daemon);
+  /// sit pose lies outside the joint limits, stand_up.duration_s or the sit-down duration is not
+  /// positive, or a config is otherwise invalid.
+  RtCycle(const config::RobotConfig& robot, const config::ControllerConfig& controller,
+          const DaemonConfig& daemon);
   RtCycle(const RtCycle&) = delete;
   RtCycle& operator=(const RtCycle&) = delete;
 
-  /// Real-time: one cycle at time `now` (monotonic or simulated; it must advance). Acts on
-  /// `intent` when its sequence changed; a change of `estops` (a count of e-stop requests)
-  /// latches an e-stop. `timing` is copied into the state as the loop's timing so far.
-  /// Precondition: the hardware is active.
-  const DaemonState& Step(std::chrono::nanoseconds now, const OperatorIntent& intent,
+  /// Real-time: one cycle at time `now` (monotonic or simulated; it must advance) on the
+  /// `measured` state that hal Read returned with `read_status`. Acts on `intent` when its
+  /// sequence changed; a change of `estops` (a count of e-stop requests) latches an e-stop.
+  /// `timing` is copied into the state as the loop's timing so far. The command to write is
+  /// `state().command`.
+  const DaemonState& Step(std::chrono::nanoseconds now, const hal::RobotState& measured,
+                          hal::CycleStatus read_status, const OperatorIntent& intent,
                           std::uint64_t estops, const LoopTiming& timing);
+  /// Real-time: hal Write's result for this cycle's command (judged by the next cycle).
+  void RecordWrite(hal::CycleStatus status) { state_.write_status = status; }
 
   const DaemonState& state() const { return state_; }
 
  private:
   void Apply(Request request, std::chrono::nanoseconds now);
 
-  hal::Hardware& hardware_;
   SafetySupervisor safety_;
   StandUpController stand_up_;
   JointArray nominal_stance_;
@@ -53,5 +57,12 @@ class RtCycle {
   std::uint64_t seen_resets_ = 0;
   DaemonState state_;
 };
+
+/// Real-time: one cycle on real hardware: hal Read into `*measured` (a buffer of the caller's),
+/// RtCycle::Step, hal Write of the command, RtCycle::RecordWrite. Precondition: the hardware is
+/// active.
+const DaemonState& RunHalCycle(hal::Hardware& hardware, hal::RobotState* measured, RtCycle& cycle,
+                               std::chrono::nanoseconds now, const OperatorIntent& intent,
+                               std::uint64_t estops, const LoopTiming& timing);
 
 }  // namespace surefoot::daemon

@@ -25,10 +25,11 @@ SchedulerPeriods PeriodsOf(const config::LoopConfig& loops, const DaemonConfig& 
           PeriodOf(daemon.supervisor_rate_hz, "daemon.supervisor_rate_hz")};
 }
 
-RtScheduler::RtScheduler(RtCycle& cycle, const DaemonConfig& config,
+RtScheduler::RtScheduler(hal::Hardware& hardware, RtCycle& cycle, const DaemonConfig& config,
                          const SchedulerPeriods& periods, PlanningComponent* planner,
                          SupervisorComponent* supervisor, ShmStateWriter* segment)
-    : cycle_(cycle),
+    : hardware_(hardware),
+      cycle_(cycle),
       config_(config),
       periods_(periods),
       planner_(planner),
@@ -70,9 +71,9 @@ void RtScheduler::RunRt() {
   while (running_.load(std::memory_order_acquire)) {
     const std::chrono::nanoseconds now = timer.WaitForNextCycle();
     intent_.Fetch();
-    const DaemonState& state = cycle_.Step(now, intent_.latest(),
-                                           estops_.load(std::memory_order_acquire),
-                                           timer.stats().Summarize());
+    const DaemonState& state =
+        RunHalCycle(hardware_, &measured_, cycle_, now, intent_.latest(),
+                    estops_.load(std::memory_order_acquire), timer.stats().Summarize());
     state_.Write(state);
     if (segment_ != nullptr) segment_->Write(state);
     cycles_.store(state.cycle, std::memory_order_release);

@@ -32,14 +32,15 @@ struct SchedulerPeriods {
 /// std::invalid_argument naming the field if a rate is outside (0, 10000] Hz.
 SchedulerPeriods PeriodsOf(const config::LoopConfig& loops, const DaemonConfig& daemon);
 
-/// An identity (non-copyable). The cycle, components and segment must outlive it.
+/// An identity (non-copyable). The hardware, cycle, components and segment must outlive it.
 class RtScheduler {
  public:
-  /// `planner`, `supervisor` and `segment` may be null: no mpc thread, no supervisor thread (the
-  /// intent stays the default one), no shared-memory state.
-  RtScheduler(RtCycle& cycle, const DaemonConfig& config, const SchedulerPeriods& periods,
-              PlanningComponent* planner, SupervisorComponent* supervisor,
-              ShmStateWriter* segment);
+  /// The rt thread runs RunHalCycle on `hardware` and `cycle`. `planner`, `supervisor` and
+  /// `segment` may be null: no mpc thread, no supervisor thread (the intent stays the default
+  /// one), no shared-memory state.
+  RtScheduler(hal::Hardware& hardware, RtCycle& cycle, const DaemonConfig& config,
+              const SchedulerPeriods& periods, PlanningComponent* planner,
+              SupervisorComponent* supervisor, ShmStateWriter* segment);
   RtScheduler(const RtScheduler&) = delete;
   RtScheduler& operator=(const RtScheduler&) = delete;
   ~RtScheduler();
@@ -65,6 +66,7 @@ class RtScheduler {
   void RunMpc();
   void RunSupervisor();
 
+  hal::Hardware& hardware_;
   RtCycle& cycle_;
   DaemonConfig config_;
   SchedulerPeriods periods_;
@@ -75,6 +77,7 @@ class RtScheduler {
   std::atomic<bool> running_{false};
   std::atomic<std::uint64_t> cycles_{0};
   std::atomic<std::uint64_t> estops_{0};
+  hal::RobotState measured_;  // the rt thread's hal Read buffer
   SeqLock<DaemonState> state_;
   SeqLock<LoopTiming> mpc_timing_;
   TripleBuffer<OperatorIntent> intent_;

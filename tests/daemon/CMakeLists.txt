@@ -1,7 +1,8 @@
 # daemon tests (label daemon). fake_hardware.cc is a joint-level hal::Hardware test double.
 add_library(surefoot_daemon_testing STATIC fake_hardware.cc)
-target_link_libraries(surefoot_daemon_testing PUBLIC surefoot::daemon)
+target_link_libraries(surefoot_daemon_testing PUBLIC surefoot::daemon surefoot::config)
 target_include_directories(surefoot_daemon_testing PUBLIC ${SUREFOOT_SOURCE_ROOT})
+target_compile_definitions(surefoot_daemon_testing PRIVATE SUREFOOT_SOURCE_DIR="${SUREFOOT_SOURCE_ROOT}")
 surefoot_target_defaults(surefoot_daemon_testing)
 
 foreach(test wait_free loop_stats rt_thread safety_supervisor rt_cycle lockstep_scheduler

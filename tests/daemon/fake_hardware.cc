@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "config/config_loader.h"
+
 namespace surefoot::daemon::testing {
 namespace {
 
@@ -16,29 +18,7 @@ constexpr std::chrono::milliseconds kSubstep{1};
 }  // namespace
 
 config::RobotConfig TestRobotConfig() {
-  config::RobotConfig robot;
-  const char* legs[] = {"FR", "FL", "RR", "RL"};
-  const char* parts[] = {"hip", "thigh", "calf"};
-  const double lower[] = {-0.873, -0.524, -2.775};
-  const double upper[] = {1.047, 3.927, -0.611};
-  const double velocity[] = {20.0, 20.0, 15.89};
-  const double torque[] = {35.278, 35.278, 44.4};
-  const double stance[] = {0.0, 0.62, -1.24};
-  for (int leg = 0; leg < 4; ++leg) {
-    for (int part = 0; part < 3; ++part) {
-      const auto j = static_cast<std::size_t>(3 * leg + part);
-      auto& joint = robot.joints[j];
-      joint.name = std::string(legs[leg]) + "_" + parts[part] + "_joint";
-      joint.lower = lower[part];
-      joint.upper = upper[part];
-      joint.velocity_limit = velocity[part];
-      joint.torque_limit = torque[part];
-      joint.bus = leg;
-      joint.motor_id = part + 1;
-      robot.nominal_stance[j] = stance[part];
-    }
-  }
-  return robot;
+  return config::LoadRobotConfig(SUREFOOT_SOURCE_DIR "/config/robot.yaml");
 }
 
 DaemonConfig TestDaemonConfig() {

@@ -1,6 +1,5 @@
 #pragma once
-// Test doubles for the daemon's tests: a robot configuration with the Aliengo's SDK joint limits,
-// and a hal::Hardware whose 12 joints are unit rotors (inertia and viscous friction) driven by
+// Test doubles for the daemon's tests: the project's robot configuration, and a hal::Hardware whose 12 joints are unit rotors (inertia and viscous friction) driven by
 // the motor laws of hal::CommandMode, with faults that a test can inject from any thread.
 
 #include <atomic>
@@ -16,8 +15,7 @@
 
 namespace surefoot::daemon::testing {
 
-/// Aliengo joint names and SDK limits (reference/aliengo/PARAMETERS.md section 5), with a
-/// standing pose inside them.
+/// The project's config/robot.yaml (the Aliengo: SDK joint limits, stance (0, 0.67, -1.3)).
 config::RobotConfig TestRobotConfig();
 /// A daemon config for tests: no memory locking, no pinning, no SCHED_FIFO, no state segment.
 DaemonConfig TestDaemonConfig();

@@ -15,12 +15,22 @@ namespace {
 using std::chrono::milliseconds;
 using std::chrono::nanoseconds;
 
-// Records when each call happens, counted in hal Reads done so far (= rt cycles started).
+// Records when each call happens, counted in rt cycles completed so far.
 struct Log {
-  const testing::FakeHardware* hardware;
+  const RtCycle* cycle;
   std::vector<std::string> events;
-  void Add(const char* what) { events.push_back(what + std::to_string(hardware->reads())); }
+  void Add(const char* what) { events.push_back(what + std::to_string(cycle->state().cycle)); }
 };
+
+// hal Read -> Tick -> hal Write, as a scenario runner does.
+const DaemonState& Tick(LockStepScheduler& scheduler, testing::FakeHardware& hardware,
+                        std::chrono::nanoseconds now) {
+  hal::RobotState measured;
+  const hal::CycleStatus read = hardware.Read(&measured);
+  const DaemonState& state = scheduler.Tick(now, measured, read);
+  scheduler.RecordWrite(hardware.Write(state.command));
+  return state;
+}
 
 class RecordingPlanner final : public PlanningComponent {
  public:
@@ -49,7 +59,7 @@ class LockStepTest : public ::testing::Test {
  protected:
   LockStepTest()
       : hardware_(testing::LyingPose()),
-        cycle_(hardware_, testing::TestRobotConfig(), testing::TestControllerConfig(),
+        cycle_(testing::TestRobotConfig(), testing::TestControllerConfig(),
                testing::TestDaemonConfig()) {
     hardware_.Init();
     hardware_.Configure();
@@ -63,11 +73,11 @@ class LockStepTest : public ::testing::Test {
 };
 
 TEST_F(LockStepTest, CallsThePartsInAFixedOrderAtTheirRates) {
-  Log log{&hardware_, {}};
+  Log log{&cycle_, {}};
   RecordingPlanner planner(&log);
   RecordingSupervisor supervisor(&log);
   LockStepScheduler scheduler(cycle_, periods_, &planner, &supervisor, milliseconds(4));
-  for (int tick = 0; tick < 6; ++tick) scheduler.Tick(milliseconds(4 * tick));
+  for (int tick = 0; tick < 6; ++tick) Tick(scheduler, hardware_, milliseconds(4 * tick));
   // t = 0: supervise, rt 1, plan; t = 4: publish (latency 4 ms), rt 2; t = 12: plan due (10 ms)
   // after rt 4; t = 16: publish; t = 20: supervise, plan.
   const std::vector<std::string> expected = {"supervise@0", "plan@1",  "publish@1", "plan@4",
@@ -77,10 +87,10 @@ TEST_F(LockStepTest, CallsThePartsInAFixedOrderAtTheirRates) {
 }
 
 TEST_F(LockStepTest, PlanningWaitsWhileAPlanIsPending) {
-  Log log{&hardware_, {}};
+  Log log{&cycle_, {}};
   RecordingPlanner planner(&log);
   LockStepScheduler scheduler(cycle_, periods_, &planner, nullptr, milliseconds(25));
-  for (int tick = 0; tick < 15; ++tick) scheduler.Tick(milliseconds(4 * tick));
+  for (int tick = 0; tick < 15; ++tick) Tick(scheduler, hardware_, milliseconds(4 * tick));
   // Latency 25 ms > period 10 ms: plan at 0, published at 28 ms, next plan at 28, ...
   const std::vector<std::string> expected = {"plan@1", "publish@7", "plan@8", "publish@14",
                                              "plan@15"};
@@ -88,11 +98,11 @@ TEST_F(LockStepTest, PlanningWaitsWhileAPlanIsPending) {
 }
 
 TEST_F(LockStepTest, MeasuredLatencyPublishesAtTheNextTickForAQuickPlan) {
-  Log log{&hardware_, {}};
+  Log log{&cycle_, {}};
   RecordingPlanner planner(&log);
   LockStepScheduler scheduler(cycle_, periods_, &planner, nullptr);
-  scheduler.Tick(milliseconds(0));
-  scheduler.Tick(milliseconds(4));
+  Tick(scheduler, hardware_, milliseconds(0));
+  Tick(scheduler, hardware_, milliseconds(4));
   ASSERT_EQ(log.events.size(), 2u);
   EXPECT_EQ(log.events[1], "publish@1");  // recording takes far less than one 4 ms period
 }
@@ -102,7 +112,9 @@ TEST_F(LockStepTest, SequencerStandsUpOnStartAndSitsDownOnShutdown) {
   LockStepScheduler scheduler(cycle_, periods_, nullptr, &sequencer);
   nanoseconds now{0};
   auto run = [&](nanoseconds duration) {
-    for (const nanoseconds end = now + duration; now < end; now += periods_.rt) scheduler.Tick(now);
+    for (const nanoseconds end = now + duration; now < end; now += periods_.rt) {
+      Tick(scheduler, hardware_, now);
+    }
   };
   run(milliseconds(800));
   EXPECT_EQ(scheduler.state().mode, ControlMode::kStanding);
@@ -118,10 +130,10 @@ TEST_F(LockStepTest, SequencerStandsUpOnStartAndSitsDownOnShutdown) {
 TEST_F(LockStepTest, EStopDampsAtTheNextTick) {
   Sequencer sequencer(true);
   LockStepScheduler scheduler(cycle_, periods_, nullptr, &sequencer);
-  for (int tick = 0; tick < 50; ++tick) scheduler.Tick(milliseconds(4 * tick));
+  for (int tick = 0; tick < 50; ++tick) Tick(scheduler, hardware_, milliseconds(4 * tick));
   ASSERT_EQ(scheduler.state().mode, ControlMode::kStandingUp);
   scheduler.RequestEStop();
-  scheduler.Tick(milliseconds(200));
+  Tick(scheduler, hardware_, milliseconds(200));
   EXPECT_EQ(scheduler.state().mode, ControlMode::kDamping);
   EXPECT_EQ(scheduler.state().safety.reason, Fault::kEStop);
 }
@@ -132,14 +144,14 @@ TEST(LockStepRepeatTest, TwoRunsWithAFixedLatencyAreIdentical) {
     hardware.Init();
     hardware.Configure();
     hardware.Activate();
-    RtCycle cycle(hardware, testing::TestRobotConfig(), testing::TestControllerConfig(),
+    RtCycle cycle(testing::TestRobotConfig(), testing::TestControllerConfig(),
                   testing::TestDaemonConfig());
     Sequencer sequencer(true);
     LockStepScheduler scheduler(cycle, {milliseconds(4), milliseconds(10), milliseconds(20)},
                                 nullptr, &sequencer, milliseconds(3));
     std::vector<double> trace;
     for (int tick = 0; tick < 200; ++tick) {
-      trace.push_back(scheduler.Tick(milliseconds(4 * tick)).measured.joints[2].position);
+      trace.push_back(Tick(scheduler, hardware, milliseconds(4 * tick)).measured.joints[2].position);
     }
     return trace;
   };

@@ -219,9 +219,10 @@ TEST(RtAllocationTest, RtCycleAllocatesNothingAndLocksNothingOverTenThousandCycl
   hardware.Init();
   hardware.Configure();
   hardware.Activate();
-  RtCycle cycle(hardware, testing::TestRobotConfig(), testing::TestControllerConfig(),
+  RtCycle cycle(testing::TestRobotConfig(), testing::TestControllerConfig(),
                 testing::TestDaemonConfig());
   ShmStateWriter segment("/surefoot-test-alloc-" + std::to_string(getpid()));
+  hal::RobotState measured;
   SeqLock<DaemonState> published;
   LoopStats stats;
   stats.period = milliseconds(1);
@@ -235,8 +236,8 @@ TEST(RtAllocationTest, RtCycleAllocatesNothingAndLocksNothingOverTenThousandCycl
     t_counting = true;
     script.At(c, hardware);
     stats.cycle_time.Record(std::chrono::microseconds(c % 97));
-    const DaemonState& state =
-        cycle.Step(std::chrono::milliseconds(c), script.intent, script.estops, stats.Summarize());
+    const DaemonState& state = RunHalCycle(hardware, &measured, cycle, milliseconds(c),
+                                           script.intent, script.estops, stats.Summarize());
     published.Write(state);
     segment.Write(state);
     t_counting = false;
@@ -315,12 +316,12 @@ TEST(RtAllocationTest, RtThreadAllocatesNothingAndLocksNothingOverThousandsOfCyc
   config::ControllerConfig controller = testing::TestControllerConfig();
   controller.loops.wbc_rate_hz = 1000.0;
   const DaemonConfig config = testing::TestDaemonConfig();
-  RtCycle cycle(hardware, testing::TestRobotConfig(), controller, config);
+  RtCycle cycle(testing::TestRobotConfig(), controller, config);
   ShmStateWriter segment("/surefoot-test-alloc-rt-" + std::to_string(getpid()));
   RtScheduler* scheduler_pointer = nullptr;
   ScriptedSupervisor supervisor(&scheduler_pointer, fake);
-  RtScheduler scheduler(cycle, config, PeriodsOf(controller.loops, config), nullptr, &supervisor,
-                        &segment);
+  RtScheduler scheduler(hardware, cycle, config, PeriodsOf(controller.loops, config), nullptr,
+                        &supervisor, &segment);
   scheduler_pointer = &scheduler;
 
   scheduler.Start();

@@ -20,7 +20,7 @@ class RtCycleTest : public ::testing::Test {
   RtCycleTest()
       : robot_(testing::TestRobotConfig()),
         hardware_(testing::LyingPose()),
-        cycle_(hardware_, robot_, testing::TestControllerConfig(), testing::TestDaemonConfig()) {
+        cycle_(robot_, testing::TestControllerConfig(), testing::TestDaemonConfig()) {
     hardware_.Init();
     hardware_.Configure();
     hardware_.Activate();
@@ -35,7 +35,7 @@ class RtCycleTest : public ::testing::Test {
   const DaemonState& Run(nanoseconds duration) {
     for (nanoseconds t{0}; t < duration; t += milliseconds(4)) {
       now_ += milliseconds(4);
-      cycle_.Step(now_, intent_, estops_, LoopTiming{});
+      RunHalCycle(hardware_, &measured_, cycle_, now_, intent_, estops_, LoopTiming{});
     }
     return cycle_.state();
   }
@@ -51,6 +51,7 @@ class RtCycleTest : public ::testing::Test {
   config::RobotConfig robot_;
   testing::FakeHardware hardware_;
   RtCycle cycle_;
+  hal::RobotState measured_;
   OperatorIntent intent_;
   std::uint64_t estops_ = 0;
   nanoseconds now_{0};
@@ -133,24 +134,22 @@ TEST_F(RtCycleTest, StandRequestWithAJointNotReportingDoesNotStart) {
 }
 
 TEST(RtCycleConfigTest, SitPoseOutsideTheJointLimitsIsRefused) {
-  testing::FakeHardware hardware(testing::LyingPose());
   DaemonConfig daemon = testing::TestDaemonConfig();
   daemon.sit_pose[2] = -3.0;
   try {
-    RtCycle cycle(hardware, testing::TestRobotConfig(), testing::TestControllerConfig(), daemon);
+    RtCycle cycle(testing::TestRobotConfig(), testing::TestControllerConfig(), daemon);
     FAIL() << "accepted a sit pose outside the limits";
   } catch (const std::invalid_argument& error) {
     EXPECT_STREQ(error.what(), "daemon.sit_pose[2] = -3 rad is outside the limits of joint 2 "
-                               "(FR_calf_joint): [-2.775, -0.611]");
+                               "(FR_calf_joint): [-2.775, -0.646]");
   }
 }
 
 TEST(RtCycleConfigTest, NonPositiveStandUpDurationIsRefused) {
-  testing::FakeHardware hardware(testing::LyingPose());
   config::ControllerConfig controller = testing::TestControllerConfig();
   controller.stand_up.duration_s = 0.0;
   try {
-    RtCycle cycle(hardware, testing::TestRobotConfig(), controller, testing::TestDaemonConfig());
+    RtCycle cycle(testing::TestRobotConfig(), controller, testing::TestDaemonConfig());
     FAIL() << "accepted stand_up.duration_s = 0";
   } catch (const std::invalid_argument& error) {
     EXPECT_STREQ(error.what(), "stand_up.duration_s = 0 is out of range: > 0 s");

@@ -32,7 +32,7 @@ class RtSchedulerTest : public ::testing::Test {
  protected:
   RtSchedulerTest()
       : hardware_(testing::LyingPose()),
-        cycle_(hardware_, testing::TestRobotConfig(), testing::TestControllerConfig(),
+        cycle_(testing::TestRobotConfig(), testing::TestControllerConfig(),
                testing::TestDaemonConfig()) {
     hardware_.Init();
     hardware_.Configure();
@@ -57,7 +57,7 @@ class RtSchedulerTest : public ::testing::Test {
 };
 
 TEST_F(RtSchedulerTest, RtLoopRunsOnDeadlinesAndPublishesItsState) {
-  RtScheduler scheduler(cycle_, testing::TestDaemonConfig(), periods_, nullptr, nullptr, nullptr);
+  RtScheduler scheduler(hardware_, cycle_, testing::TestDaemonConfig(), periods_, nullptr, nullptr, nullptr);
   scheduler.Start();
   ASSERT_TRUE(WaitForState(scheduler, [](const DaemonState& s) { return s.cycle >= 50; }));
   scheduler.Stop();
@@ -72,7 +72,7 @@ TEST_F(RtSchedulerTest, RtLoopRunsOnDeadlinesAndPublishesItsState) {
 
 TEST_F(RtSchedulerTest, SupervisorThreadDrivesTheRtLoop) {
   Sequencer sequencer(true);
-  RtScheduler scheduler(cycle_, testing::TestDaemonConfig(), periods_, nullptr, &sequencer,
+  RtScheduler scheduler(hardware_, cycle_, testing::TestDaemonConfig(), periods_, nullptr, &sequencer,
                         nullptr);
   scheduler.Start();
   EXPECT_TRUE(WaitForState(scheduler, [](const DaemonState& s) {
@@ -84,7 +84,7 @@ TEST_F(RtSchedulerTest, SupervisorThreadDrivesTheRtLoop) {
 
 TEST_F(RtSchedulerTest, PlannerThreadSeesTheRtStateAndPublishesEachPlan) {
   CountingPlanner planner;
-  RtScheduler scheduler(cycle_, testing::TestDaemonConfig(), periods_, &planner, nullptr, nullptr);
+  RtScheduler scheduler(hardware_, cycle_, testing::TestDaemonConfig(), periods_, &planner, nullptr, nullptr);
   scheduler.Start();
   ASSERT_TRUE(WaitForState(scheduler, [&](const DaemonState&) { return planner.steps >= 20; }));
   scheduler.Stop();
@@ -96,7 +96,7 @@ TEST_F(RtSchedulerTest, PlannerThreadSeesTheRtStateAndPublishesEachPlan) {
 
 TEST_F(RtSchedulerTest, EStopFromAnotherThreadDamps) {
   Sequencer sequencer(true);
-  RtScheduler scheduler(cycle_, testing::TestDaemonConfig(), periods_, nullptr, &sequencer,
+  RtScheduler scheduler(hardware_, cycle_, testing::TestDaemonConfig(), periods_, nullptr, &sequencer,
                         nullptr);
   scheduler.Start();
   ASSERT_TRUE(WaitForState(scheduler, [](const DaemonState& s) {
