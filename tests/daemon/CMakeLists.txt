@@ -26,3 +26,8 @@ add_dependencies(daemon_shm_state_test shm_reader_probe)
 # the pthread lock functions in this binary only).
 surefoot_add_gtest(daemon_rt_alloc_test SOURCES rt_alloc_test.cc
   DEPS surefoot_daemon_testing ${CMAKE_DL_LIBS} LABELS daemon)
+
+# The systemd files: installed by `cmake --install`, consistent, the CAN script's behaviour.
+add_test(NAME daemon_systemd_install
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/systemd_install_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(daemon_systemd_install PROPERTIES LABELS daemon TIMEOUT 60)
