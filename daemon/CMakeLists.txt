@@ -11,6 +11,7 @@ surefoot_add_library(daemon
     lockstep_scheduler.cc
     loop_stats.cc
     notify.cc
+    options.cc
     rt_cycle.cc
     rt_scheduler.cc
     rt_thread.cc
@@ -19,3 +20,12 @@ surefoot_add_library(daemon
     signals.cc
     stand_up_controller.cc
   DEPS surefoot::daemon_shm surefoot::hal surefoot::config Threads::Threads PkgConfig::SYSTEMD)
+
+# surefootd: built once a hal backend exists (hal/can; sim/ for --hal sim once it lands).
+if(TARGET surefoot_hal_can)
+  add_executable(surefootd surefootd_main.cc)
+  target_link_libraries(surefootd PRIVATE surefoot::daemon surefoot::config surefoot::hal_can)
+  target_compile_definitions(surefootd PRIVATE SUREFOOT_HAVE_HAL_CAN=1)
+  surefoot_target_defaults(surefootd)
+  install(TARGETS surefootd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "daemon/shm_state.h"
+
 namespace surefoot::daemon {
 
 void ValidateDaemonConfig(const DaemonConfig& config) {
@@ -11,6 +13,7 @@ void ValidateDaemonConfig(const DaemonConfig& config) {
   ValidateThreadConfig(config.mpc, "daemon.mpc");
   ValidateThreadConfig(config.supervisor, "daemon.supervisor");
   ValidateSafetyConfig(config.safety);
+  if (!config.state_segment.empty()) ValidateShmName(config.state_segment);
   std::ostringstream message;
   if (!(config.supervisor_rate_hz > 0.0 && config.supervisor_rate_hz <= 1000.0)) {
     message << "daemon.supervisor_rate_hz = " << config.supervisor_rate_hz

@@ -1,0 +1,86 @@
+#include "daemon/options.h"
+
+#include <charconv>
+#include <stdexcept>
+#include <string_view>
+
+namespace surefoot::daemon {
+namespace {
+
+int ParseInt(std::string_view flag, std::string_view text) {
+  int value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size()) {
+    throw std::invalid_argument(std::string(flag) + " takes an integer, not \"" +
+                                std::string(text) + "\"");
+  }
+  return value;
+}
+
+}  // namespace
+
+std::string Usage() {
+  return "usage: surefootd [--hal sim|can] [--config DIR] [--rt-priority N] [--rt-cpu N]\n"
+         "                 [--mpc-priority N] [--mpc-cpu N] [--state-segment NAME]\n"
+         "                 [--no-stand] [--no-lock-memory] [--help]\n"
+         "  --hal sim|can          robot interface: the ODE world in process (default) or the\n"
+         "                         CAN motor bus of robot.yaml\n"
+         "  --config DIR           folder with robot.yaml and controller.yaml (default: config)\n"
+         "  --rt-priority N        SCHED_FIFO priority of the rt loop, 1..99, 0 = none (80)\n"
+         "  --rt-cpu N             CPU the rt loop is pinned to, -1 = none (1)\n"
+         "  --mpc-priority N       SCHED_FIFO priority of the mpc loop (60)\n"
+         "  --mpc-cpu N            CPU of the mpc loop (0)\n"
+         "  --state-segment NAME   POSIX shared-memory name of the state segment\n"
+         "                         (/surefoot-state; \"\" = none)\n"
+         "  --no-stand             stay damping after start instead of standing up\n"
+         "  --no-lock-memory       do not mlockall\n"
+         "SIGTERM or SIGINT: controlled sit-down (or damping), then exit 0; a second one damps\n"
+         "at once.\n";
+}
+
+Options ParseOptions(int argc, const char* const* argv) {
+  Options options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view flag = argv[i];
+    if (flag == "--help" || flag == "-h") {
+      options.help = true;
+      continue;
+    }
+    if (flag == "--no-stand") {
+      options.daemon.stand_on_start = false;
+      continue;
+    }
+    if (flag == "--no-lock-memory") {
+      options.daemon.lock_memory = false;
+      continue;
+    }
+    const bool takes_value = flag == "--hal" || flag == "--config" || flag == "--rt-priority" ||
+                             flag == "--rt-cpu" || flag == "--mpc-priority" ||
+                             flag == "--mpc-cpu" || flag == "--state-segment";
+    if (!takes_value) throw std::invalid_argument("unknown option \"" + std::string(flag) + "\"");
+    if (i + 1 >= argc) throw std::invalid_argument(std::string(flag) + " needs a value");
+    const std::string_view value = argv[++i];
+    if (flag == "--hal") {
+      if (value != "sim" && value != "can") {
+        throw std::invalid_argument("--hal takes sim or can, not \"" + std::string(value) + "\"");
+      }
+      options.hal = value;
+    } else if (flag == "--config") {
+      options.config_dir = std::string(value);
+    } else if (flag == "--rt-priority") {
+      options.daemon.rt.priority = ParseInt(flag, value);
+    } else if (flag == "--rt-cpu") {
+      options.daemon.rt.cpu = ParseInt(flag, value);
+    } else if (flag == "--mpc-priority") {
+      options.daemon.mpc.priority = ParseInt(flag, value);
+    } else if (flag == "--mpc-cpu") {
+      options.daemon.mpc.cpu = ParseInt(flag, value);
+    } else {
+      options.daemon.state_segment = value;
+    }
+  }
+  ValidateDaemonConfig(options.daemon);
+  return options;
+}
+
+}  // namespace surefoot::daemon

@@ -1,0 +1,80 @@
+#include "daemon/options.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <initializer_list>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace surefoot::daemon {
+namespace {
+
+Options Parse(std::initializer_list<const char*> args) {
+  std::vector<const char*> argv(args.size() + 1, "surefootd");
+  std::copy(args.begin(), args.end(), argv.begin() + 1);
+  return ParseOptions(static_cast<int>(argv.size()), argv.data());
+}
+
+std::string Refusal(std::initializer_list<const char*> args) {
+  try {
+    Parse(args);
+  } catch (const std::invalid_argument& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(OptionsTest, DefaultsAreSimWithTheRepositoryConfig) {
+  const Options options = Parse({});
+  EXPECT_EQ(options.hal, "sim");
+  EXPECT_EQ(options.config_dir, "config");
+  EXPECT_EQ(options.daemon.rt.priority, 80);
+  EXPECT_TRUE(options.daemon.stand_on_start);
+  EXPECT_FALSE(options.help);
+}
+
+TEST(OptionsTest, FlagsSetTheDaemonConfig) {
+  const Options options =
+      Parse({"--hal", "can", "--config", "/etc/surefoot/config", "--rt-priority", "90",
+             "--rt-cpu", "0", "--mpc-priority", "0", "--mpc-cpu", "-1", "--state-segment", "",
+             "--no-stand", "--no-lock-memory"});
+  EXPECT_EQ(options.hal, "can");
+  EXPECT_EQ(options.config_dir, "/etc/surefoot/config");
+  EXPECT_EQ(options.daemon.rt.priority, 90);
+  EXPECT_EQ(options.daemon.rt.cpu, 0);
+  EXPECT_EQ(options.daemon.mpc.priority, 0);
+  EXPECT_EQ(options.daemon.mpc.cpu, -1);
+  EXPECT_TRUE(options.daemon.state_segment.empty());
+  EXPECT_FALSE(options.daemon.stand_on_start);
+  EXPECT_FALSE(options.daemon.lock_memory);
+}
+
+TEST(OptionsTest, UnknownHalIsRefused) {
+  EXPECT_EQ(Refusal({"--hal", "ethercat"}), "--hal takes sim or can, not \"ethercat\"");
+}
+
+TEST(OptionsTest, NonIntegerPriorityIsRefused) {
+  EXPECT_EQ(Refusal({"--rt-priority", "high"}), "--rt-priority takes an integer, not \"high\"");
+}
+
+TEST(OptionsTest, PriorityOutOfRangeIsRefusedByTheConfigCheck) {
+  EXPECT_EQ(Refusal({"--rt-priority", "120"}),
+            "daemon.rt.priority = 120 is out of range: 0 (ordinary scheduling) or 1..99 "
+            "(SCHED_FIFO)");
+}
+
+TEST(OptionsTest, UnknownOptionAndMissingValueAreRefused) {
+  EXPECT_EQ(Refusal({"--fast"}), "unknown option \"--fast\"");
+  EXPECT_EQ(Refusal({"--config"}), "--config needs a value");
+}
+
+TEST(OptionsTest, BadSegmentNameIsRefused) {
+  EXPECT_EQ(Refusal({"--state-segment", "state"}),
+            "state segment name \"state\" is invalid: \"/\" then 1..254 characters without \"/\"");
+}
+
+}  // namespace
+}  // namespace surefoot::daemon
