@@ -14,3 +14,7 @@ surefoot_add_gtest(dds_qos_test
   SOURCES dds_qos_test.cc
   DEPS surefoot::dds
   LABELS dds)
+surefoot_add_gtest(dds_bridge_test
+  SOURCES dds_bridge_test.cc
+  DEPS surefoot::dds_bridge
+  LABELS dds)
