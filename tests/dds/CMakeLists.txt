@@ -18,3 +18,18 @@ surefoot_add_gtest(dds_bridge_test
   SOURCES dds_bridge_test.cc
   DEPS surefoot::dds_bridge
   LABELS dds)
+# The test PKI, made once at build time (openssl takes seconds; every test case is a process).
+set(SUREFOOT_TEST_PKI ${CMAKE_CURRENT_BINARY_DIR}/pki)
+add_custom_command(
+  OUTPUT ${SUREFOOT_TEST_PKI}/governance.p7s
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${SUREFOOT_TEST_PKI}
+  COMMAND ${SUREFOOT_SOURCE_ROOT}/scripts/dds-security-pki.sh --rogue ${SUREFOOT_TEST_PKI} > /dev/null
+  DEPENDS ${SUREFOOT_SOURCE_ROOT}/scripts/dds-security-pki.sh
+  COMMENT "Making the DDS Security test PKI")
+add_custom_target(dds_test_pki DEPENDS ${SUREFOOT_TEST_PKI}/governance.p7s)
+surefoot_add_gtest(dds_security_test
+  SOURCES dds_security_test.cc
+  DEPS surefoot::dds_bridge
+  LABELS dds)
+target_compile_definitions(dds_security_test PRIVATE SUREFOOT_TEST_PKI="${SUREFOOT_TEST_PKI}")
+add_dependencies(dds_security_test dds_test_pki)
