@@ -301,9 +301,10 @@ void DdsBridge::HandleLiveliness(const std::vector<LivelinessChange>& changes) {
   }
 }
 
-void DdsBridge::HandOn(ValidatedCommand command) {
+std::uint64_t DdsBridge::HandOn(ValidatedCommand command) {
   command.id = ++handed_off_;
   hooks_.commands->Write(command);
+  return command.id;
 }
 
 void DdsBridge::HandleCommands() {
@@ -327,10 +328,11 @@ void DdsBridge::HandleCommands() {
     robot.p_WB = {snapshot_.p_WB[0], snapshot_.p_WB[1]};
     const Verdict verdict = validator_.Validate(request, robot);
 
+    std::uint64_t command_id = 0;
     if (verdict.accepted) {
       stats_.commands_accepted.fetch_add(1);
       if (verdict.command.kind == CommandKind::kEStop) hooks_.request_estop();
-      HandOn(verdict.command);
+      command_id = HandOn(verdict.command);
       last_session_ = request.session;
       last_sequence_ = request.sequence_number;
       if (verdict.command.kind == CommandKind::kWalk) {
@@ -355,6 +357,7 @@ void DdsBridge::HandleCommands() {
     dds::CopyText(text, reply.text);
     reply.mode = static_cast<surefoot_Mode>(snapshot_.mode);
     reply.stamp_ns = WallClockNs();
+    reply.command_id = command_id;
     const dds_return_t written = endpoints_->replies.Write(reply);
     if (config_.log) {
       std::fprintf(stderr, "surefootd: dds: %s #%llu from %s (session %#llx): %s%s%s\n",
@@ -462,6 +465,7 @@ void DdsBridge::Tick() {
   dds::CopyText(s.fault_text, telemetry.fault_text);
   telemetry.last_session = last_session_;
   telemetry.last_sequence = last_sequence_;
+  telemetry.applied_command_id = s.applied_command_id;
   if (endpoints_->telemetry.Write(telemetry) == DDS_RETCODE_OK) {
     stats_.telemetry_published.fetch_add(1);
   }

@@ -65,6 +65,9 @@ struct RobotSnapshot {
   BridgeLoopTiming mpc;
   std::uint32_t faults = 0;  ///< bit set of latched faults (daemon::FaultBit)
   std::string fault_text;    ///< the latched faults for people ("" when none)
+  /// ValidatedCommand::id of the last command the supervisor acted on (0: none yet). Clients
+  /// tell from it that their command took effect (surefootctl walk relies on it).
+  std::uint64_t applied_command_id = 0;
 };
 
 enum class ProbeOutcome : std::uint8_t { kSafe = 0, kCollapsed, kNoContact };  ///< IDL ProbeResult
@@ -181,7 +184,7 @@ class DdsBridge {
   void HandleMaps();
   void Tick();
   void PublishEvent(int kind, int leg, const std::string& text);
-  void HandOn(ValidatedCommand command);
+  std::uint64_t HandOn(ValidatedCommand command);  // returns the id given
 
   BridgeConfig config_;
   BridgeHooks hooks_;

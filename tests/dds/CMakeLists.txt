@@ -33,3 +33,9 @@ surefoot_add_gtest(dds_security_test
   LABELS dds)
 target_compile_definitions(dds_security_test PRIVATE SUREFOOT_TEST_PKI="${SUREFOOT_TEST_PKI}")
 add_dependencies(dds_security_test dds_test_pki)
+surefoot_add_gtest(surefootctl_test
+  SOURCES surefootctl_test.cc
+  DEPS surefoot::dds_bridge
+  LABELS dds)
+target_compile_definitions(surefootctl_test PRIVATE SUREFOOTCTL="$<TARGET_FILE:surefootctl>")
+add_dependencies(surefootctl_test surefootctl)

@@ -133,6 +133,7 @@ class FakeRobot {
         if (fresh) {
           received_.push_back(commands_.latest());
           Apply(commands_.latest(), now);
+          snapshot_.applied_command_id = commands_.latest().id;
         }
         OperatorMode& mode = snapshot_.mode;
         if (now >= settle_at_) {

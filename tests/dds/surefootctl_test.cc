@@ -1,0 +1,262 @@
+// The real surefootctl program over loopback: its command line and exit codes, the timeout when
+// no daemon answers, and commands against a DdsBridge in this process (fake_robot.h standing in
+// for the rest of surefootd): replies, refusals, status, watch, and the walk's dead-man switch.
+
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "daemon/dds_bridge.h"
+#include "tests/dds/child_process.h"
+#include "tests/dds/dds_test_env.h"
+#include "tests/dds/fake_robot.h"
+
+namespace surefoot {
+namespace {
+
+using daemon::CommandKind;
+using daemon::OperatorMode;
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+using testing::ChildProcess;
+using testing::ChildResult;
+using testing::RunProgram;
+
+const std::string kSurefootctl = SUREFOOTCTL;
+
+bool Contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+template <typename Predicate>
+bool Eventually(Predicate done, std::chrono::nanoseconds timeout = seconds(5)) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(milliseconds(5));
+  }
+  return true;
+}
+
+TEST(SurefootctlTest, HelpDocumentsTheExitCodes) {
+  const ChildResult result = RunProgram({kSurefootctl, "--help"});
+  EXPECT_EQ(result.exit_code, 0);
+  EXPECT_TRUE(Contains(result.out, "Exit codes:"));
+  EXPECT_TRUE(Contains(result.out, "3  timeout: no surefootd answered"));
+}
+
+TEST(SurefootctlTest, UnknownOptionIsAUsageError) {
+  const ChildResult result = RunProgram({kSurefootctl, "stand", "--bogus"});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_TRUE(Contains(result.err, "unknown option --bogus")) << result.err;
+}
+
+TEST(SurefootctlTest, MissingCommandIsAUsageError) {
+  const ChildResult result = RunProgram({kSurefootctl, "--json"});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_TRUE(Contains(result.err, "no command given")) << result.err;
+}
+
+TEST(SurefootctlTest, MalformedNumberIsAUsageError) {
+  const ChildResult result = RunProgram({kSurefootctl, "walk", "--dir", "1;0"});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_TRUE(Contains(result.err, "--dir 1;0: expected X,Y")) << result.err;
+}
+
+TEST(SurefootctlTest, BadRobotNameIsAUsageError) {
+  const ChildResult result = RunProgram({kSurefootctl, "--robot", "ali/engo", "stand"});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_TRUE(Contains(result.err, "character '/' is not allowed")) << result.err;
+}
+
+TEST(SurefootctlTest, NoDaemonTimesOutWithAClearMessage) {
+  const std::string robot = dds::testing::UniqueRobotName("nobody");
+  const auto start = std::chrono::steady_clock::now();
+  const ChildResult result =
+      RunProgram({kSurefootctl, "--robot", robot, "--timeout", "0.5", "stand"});
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_GE(std::chrono::steady_clock::now() - start, milliseconds(500));
+  EXPECT_TRUE(Contains(result.err, "no surefootd for robot '" + robot + "' answered within 0.5 s"))
+      << result.err;
+}
+
+TEST(SurefootctlTest, NoDaemonTimesOutInJson) {
+  const std::string robot = dds::testing::UniqueRobotName("nobody");
+  const ChildResult result =
+      RunProgram({kSurefootctl, "--json", "--robot", robot, "--timeout", "0.3", "status"});
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_TRUE(Contains(result.out, "\"error\":\"timeout\"")) << result.out;
+  EXPECT_TRUE(Contains(result.out, "\"robot\":\"" + robot + "\"")) << result.out;
+}
+
+// surefootctl against a bridge in this process, on the default domain as surefootd would be.
+class SurefootctlBridgeTest : public ::testing::Test {
+ protected:
+  SurefootctlBridgeTest() {
+    config_.robot = dds::testing::UniqueRobotName("ctl");
+    config_.telemetry_rate_hz = 50.0;
+    config_.log = false;
+    bridge_ = std::make_unique<daemon::DdsBridge>(config_, robot_.Hooks());
+    bridge_->Start();
+  }
+
+  std::vector<std::string> Command(std::initializer_list<std::string> args) const {
+    std::vector<std::string> argv = {kSurefootctl, "--robot", config_.robot, "--timeout", "5"};
+    argv.insert(argv.end(), args);
+    return argv;
+  }
+
+  ChildResult Ctl(std::initializer_list<std::string> args) { return RunProgram(Command(args)); }
+
+  void Stand() {
+    const ChildResult result = Ctl({"stand"});
+    ASSERT_EQ(result.exit_code, 0) << result.out << result.err;
+    ASSERT_TRUE(Eventually([&] { return robot_.mode() == OperatorMode::kStanding; }));
+  }
+
+  // Starts `surefootctl walk ARGS` and waits until the robot walks.
+  std::unique_ptr<ChildProcess> StartWalk(std::initializer_list<std::string> args) {
+    std::vector<std::string> argv = Command({"walk"});
+    argv.insert(argv.end(), args);
+    auto walk = std::make_unique<ChildProcess>(argv);
+    EXPECT_TRUE(Eventually([&] { return robot_.mode() == OperatorMode::kWalking; }))
+        << walk->Peek().out << walk->Peek().err;
+    return walk;
+  }
+
+  daemon::BridgeConfig config_;
+  daemon::testing::FakeRobot robot_;
+  std::unique_ptr<daemon::DdsBridge> bridge_;
+};
+
+TEST_F(SurefootctlBridgeTest, StandIsAccepted) {
+  const ChildResult result = Ctl({"stand"});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(result.out, "stand: accepted: stand (mode was DAMPED)\n");
+  EXPECT_TRUE(Eventually([&] { return robot_.mode() == OperatorMode::kStanding; }));
+}
+
+TEST_F(SurefootctlBridgeTest, ReplyInJson) {
+  const ChildResult result = Ctl({"--json", "stand"});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_TRUE(Contains(result.out, "\"type\":\"reply\"")) << result.out;
+  EXPECT_TRUE(Contains(result.out, "\"accepted\":true,\"reason\":\"none\"")) << result.out;
+  EXPECT_TRUE(Contains(result.out, "\"sequence\":1,")) << result.out;
+}
+
+TEST_F(SurefootctlBridgeTest, WalkWhileDampedIsRefusedWithoutEffect) {
+  const ChildResult result = Ctl({"walk"});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.out,
+            "walk: refused (illegal-transition): walk is not allowed in mode DAMPED: allowed in "
+            "STANDING, WALKING\n");
+  EXPECT_TRUE(robot_.received().empty());
+  EXPECT_EQ(robot_.mode(), OperatorMode::kDamped);
+}
+
+TEST_F(SurefootctlBridgeTest, NaNSpeedIsRefusedWithoutEffect) {
+  Stand();
+  const ChildResult result = Ctl({"walk", "--speed", "nan"});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_TRUE(Contains(result.out, "refused (not-finite): walk.speed = nan is not a finite number"))
+      << result.out;
+  EXPECT_EQ(robot_.mode(), OperatorMode::kStanding);
+  EXPECT_EQ(robot_.received().size(), 1u);
+}
+
+TEST_F(SurefootctlBridgeTest, SpeedOutOfRangeIsRefused) {
+  Stand();
+  const ChildResult result = Ctl({"--json", "walk", "--speed", "5"});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_TRUE(Contains(result.out, "\"reason\":\"out-of-range\"")) << result.out;
+  EXPECT_TRUE(Contains(result.out, "walk.speed = 5 m/s is out of range: (0, 0.1] m/s")) << result.out;
+  EXPECT_EQ(robot_.mode(), OperatorMode::kStanding);
+}
+
+TEST_F(SurefootctlBridgeTest, EStopLatchesUntilReset) {
+  Stand();
+  EXPECT_EQ(Ctl({"estop"}).exit_code, 0);
+  EXPECT_EQ(robot_.estops(), 1);
+  EXPECT_EQ(robot_.mode(), OperatorMode::kFault);
+  const ChildResult refused = Ctl({"stand"});
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_TRUE(Contains(refused.out, "refused (fault-latched)")) << refused.out;
+  EXPECT_EQ(Ctl({"reset"}).exit_code, 0);
+  EXPECT_TRUE(Eventually([&] { return robot_.mode() == OperatorMode::kDamped; }));
+}
+
+TEST_F(SurefootctlBridgeTest, StatusShowsTheMode) {
+  Stand();
+  const ChildResult text = Ctl({"status"});
+  EXPECT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_TRUE(Contains(text.out, "robot " + config_.robot + ": STANDING")) << text.out;
+  const ChildResult json = Ctl({"--json", "status"});
+  EXPECT_EQ(json.exit_code, 0) << json.err;
+  EXPECT_TRUE(Contains(json.out, "\"mode\":\"STANDING\"")) << json.out;
+}
+
+TEST_F(SurefootctlBridgeTest, WatchPrintsTheLinesAskedFor) {
+  const ChildResult result = Ctl({"watch", "--rate", "20", "--count", "3"});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  int lines = 0;
+  for (std::size_t at = result.out.find("DAMPED"); at != std::string::npos;
+       at = result.out.find("DAMPED", at + 1)) {
+    ++lines;
+  }
+  EXPECT_EQ(lines, 3) << result.out;
+}
+
+TEST_F(SurefootctlBridgeTest, WalkStopsTheRobotOnCtrlC) {
+  Stand();
+  auto walk = StartWalk({"--dir", "0,1", "--blind"});
+  EXPECT_FALSE(robot_.last_received().walk.use_map);
+  EXPECT_DOUBLE_EQ(robot_.last_received().walk.direction_B[1], 1.0);
+  walk->Signal(SIGINT);
+  const ChildResult result = walk->Wait(seconds(10));
+  EXPECT_EQ(result.exit_code, 0) << result.out << result.err;
+  EXPECT_TRUE(Contains(result.out, "stop: accepted")) << result.out;
+  EXPECT_TRUE(Eventually([&] { return robot_.mode() == OperatorMode::kStanding; }));
+  EXPECT_EQ(robot_.last_received().kind, CommandKind::kStop);
+  EXPECT_FALSE(robot_.last_received().internal);
+}
+
+TEST_F(SurefootctlBridgeTest, KilledWalkerIsStoppedByTheBridge) {
+  Stand();
+  auto walk = StartWalk({"--lease", "0.2"});
+  walk->Signal(SIGKILL);
+  walk->Wait(seconds(5));
+  EXPECT_TRUE(Eventually([&] { return robot_.mode() == OperatorMode::kStanding; }, seconds(3)));
+  EXPECT_EQ(robot_.last_received().kind, CommandKind::kStop);
+  EXPECT_TRUE(robot_.last_received().internal);
+}
+
+TEST_F(SurefootctlBridgeTest, FrozenWalkerIsStoppedAndThenEndsWithCodeFive) {
+  Stand();
+  auto walk = StartWalk({"--lease", "0.2"});
+  walk->Signal(SIGSTOP);
+  EXPECT_TRUE(Eventually([&] { return robot_.mode() == OperatorMode::kStanding; }, seconds(3)));
+  EXPECT_TRUE(robot_.last_received().internal);
+  walk->Signal(SIGCONT);
+  const ChildResult result = walk->Wait(seconds(10));
+  EXPECT_EQ(result.exit_code, 5) << result.out << result.err;
+  // Its first telemetry after the freeze may be from before the robot stood.
+  EXPECT_TRUE(Contains(result.err, "the walk ended without this client: a later command took effect"))
+      << result.err;
+}
+
+TEST_F(SurefootctlBridgeTest, WalkStoppedByAnotherOperatorEndsWithCodeFive) {
+  Stand();
+  auto walk = StartWalk({});
+  EXPECT_EQ(Ctl({"stop"}).exit_code, 0);
+  const ChildResult result = walk->Wait(seconds(10));
+  EXPECT_EQ(result.exit_code, 5) << result.out << result.err;
+  EXPECT_EQ(bridge_->stats().operator_losses, 0u);
+}
+
+}  // namespace
+}  // namespace surefoot
