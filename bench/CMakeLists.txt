@@ -4,3 +4,8 @@
 if(TARGET surefoot_daemon)
   surefoot_add_benchmark(bench_jitter SOURCES bench_jitter.cc DEPS surefoot::daemon)
 endif()
+
+# ---- dds: command-to-hand-off latency, command round trip, telemetry rate sustained ----
+if(TARGET surefoot_dds_bridge)
+  surefoot_add_benchmark(bench_dds SOURCES bench_dds.cc DEPS surefoot::dds_bridge)
+endif()

@@ -31,8 +31,9 @@ surefoot_add_gtest(dds_security_test
   SOURCES dds_security_test.cc
   DEPS surefoot::dds_bridge
   LABELS dds)
-target_compile_definitions(dds_security_test PRIVATE SUREFOOT_TEST_PKI="${SUREFOOT_TEST_PKI}")
-add_dependencies(dds_security_test dds_test_pki)
+target_compile_definitions(dds_security_test PRIVATE SUREFOOT_TEST_PKI="${SUREFOOT_TEST_PKI}"
+                                                   SUREFOOTCTL="$<TARGET_FILE:surefootctl>")
+add_dependencies(dds_security_test dds_test_pki surefootctl)
 surefoot_add_gtest(surefootctl_test
   SOURCES surefootctl_test.cc
   DEPS surefoot::dds_bridge

@@ -15,6 +15,7 @@
 
 #include "daemon/dds_bridge.h"
 #include "idl/dds_topics.h"
+#include "tests/dds/child_process.h"
 #include "tests/dds/dds_test_env.h"
 #include "tests/dds/fake_robot.h"
 
@@ -223,6 +224,57 @@ TEST_F(SecurityTest, SecureBridgeObeysOnlyTheOperator) {
   EXPECT_EQ(bridge.stats().commands_received, 1u);  // the rogue's stand never arrived
   ASSERT_EQ(robot.received().size(), 1u);
   EXPECT_EQ(robot.received().front().session, 1u);
+}
+
+// surefootctl with the shipped security configuration against a secure bridge.
+class SecureSurefootctlTest : public SecurityTest {
+ protected:
+  void SetUp() override {
+    SecurityTest::SetUp();
+    if (HasFatalFailure()) return;
+    daemon_domain_ = SecureDomain(1, "daemon");
+    config_.robot = robot_;
+    config_.domain = daemon_domain_->id();
+    config_.log = false;
+    bridge_ = std::make_unique<daemon::DdsBridge>(config_, robot_double_.Hooks());
+    bridge_->Start();
+  }
+  void TearDown() override { bridge_.reset(); }
+
+  surefoot::testing::ChildResult Ctl(const std::string& identity, std::initializer_list<std::string> args) {
+    std::vector<std::string> argv = {SUREFOOTCTL, "--robot", robot_, "--timeout", "10"};
+    argv.insert(argv.end(), args);
+    return surefoot::testing::RunProgram(
+        argv, seconds(30),
+        {{"CYCLONEDDS_URI", testing::kLoopbackConfigUri + "," + kSecurityConfig},
+         {"SUREFOOT_DDS_PKI", kPki.string()},
+         {"SUREFOOT_DDS_IDENTITY", identity}});
+  }
+
+  std::unique_ptr<testing::LoopbackDomain> daemon_domain_;
+  daemon::BridgeConfig config_;
+  daemon::testing::FakeRobot robot_double_;
+  std::unique_ptr<daemon::DdsBridge> bridge_;
+};
+
+TEST_F(SecureSurefootctlTest, OperatorIdentityCommands) {
+  const auto result = Ctl("operator", {"stand"});
+  EXPECT_EQ(result.exit_code, 0) << result.out << result.err;
+  EXPECT_EQ(result.out, "stand: accepted: stand (mode was DAMPED)\n");
+}
+
+TEST_F(SecureSurefootctlTest, MonitorIdentityCannotCommand) {
+  const auto result = Ctl("monitor", {"stand"});
+  EXPECT_EQ(result.exit_code, 4) << result.out << result.err;
+  EXPECT_NE(result.err.find("this DDS identity's permissions do not allow it"), std::string::npos)
+      << result.err;
+  EXPECT_TRUE(robot_double_.received().empty());
+}
+
+TEST_F(SecureSurefootctlTest, MonitorIdentityReadsTheStatus) {
+  const auto result = Ctl("monitor", {"status"});
+  EXPECT_EQ(result.exit_code, 0) << result.out << result.err;
+  EXPECT_NE(result.out.find("robot " + robot_ + ": DAMPED"), std::string::npos) << result.out;
 }
 
 }  // namespace

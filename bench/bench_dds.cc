@@ -1,0 +1,192 @@
+// DDS bridge figures over loopback UDP (two Cyclone domains of this process on one external
+// domain, so that samples take the network path, as between surefootctl and surefootd):
+//   BM_CommandToHandoff  operator's dds_write -> the validated command in the supervisor's
+//                        TripleBuffer (what the rt side can see next);
+//   BM_CommandRoundTrip  operator's dds_write -> the reply taken by the operator;
+//   BM_TelemetryRate     telemetry at a configured rate for 2 s: published and received per
+//                        second, and the fraction lost (best effort).
+// Latencies: p50/p99/max counters in microseconds over all iterations.
+//   build/release/bench/bench_dds --benchmark_counters_tabular=true
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include "daemon/dds_bridge.h"
+#include "idl/dds_topics.h"
+
+namespace {
+
+using namespace surefoot;
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+
+const std::string kLoopbackConfigUri =
+    "file://" SUREFOOT_SOURCE_DIR "/config/dds/cyclonedds-loopback.xml";
+
+std::string ExternalDomain(const std::string& base) {
+  return base + ",<Domain Id=\"any\"><Discovery><ExternalDomainId>0</ExternalDomainId></Discovery></Domain>";
+}
+
+// A bridge in its own domain with a standing robot, and an operator in another.
+struct Setup {
+  Setup(double telemetry_rate_hz, const std::string& robot_name)
+      : config(MakeConfig(telemetry_rate_hz, robot_name)),
+        daemon_domain(11, ExternalDomain(std::getenv("CYCLONEDDS_URI"))),
+        operator_domain(12, ExternalDomain(std::getenv("CYCLONEDDS_URI"))),
+        bridge(Config(), Hooks()),
+        participant(operator_domain.id()),
+        command_topic(participant),
+        reply_topic(participant),
+        telemetry_topic(participant),
+        commands(participant, command_topic, dds::CommandWriterQos(config.robot, milliseconds(500))),
+        replies(participant, reply_topic, dds::ReplyQos(config.robot)),
+        telemetry(participant, telemetry_topic, dds::TelemetryQos(config.robot)) {
+    bridge.Start();
+  }
+
+  static daemon::BridgeConfig MakeConfig(double rate, const std::string& robot) {
+    setenv("CYCLONEDDS_URI", kLoopbackConfigUri.c_str(), 0);
+    daemon::BridgeConfig c;
+    c.robot = robot + "-" + std::to_string(getpid());
+    c.domain = 11;
+    c.telemetry_rate_hz = rate;
+    c.log = false;
+    return c;
+  }
+  const daemon::BridgeConfig& Config() const { return config; }
+  daemon::BridgeHooks Hooks() {
+    daemon::BridgeHooks hooks;
+    hooks.read_snapshot = [](daemon::RobotSnapshot* s) { s->mode = daemon::OperatorMode::kStanding; };
+    hooks.request_estop = [] {};
+    hooks.commands = &handoff;
+    return hooks;
+  }
+
+  surefoot_Command Stand() {
+    surefoot_Command command{};
+    command.session = 42;
+    command.sequence_number = ++sequence;
+    command.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                           std::chrono::system_clock::now().time_since_epoch())
+                           .count();
+    command.kind = surefoot_CMD_STAND;
+    return command;
+  }
+
+  daemon::BridgeConfig config;
+  dds::Domain daemon_domain;
+  dds::Domain operator_domain;
+  daemon::TripleBuffer<daemon::ValidatedCommand> handoff;
+  daemon::DdsBridge bridge;
+  dds::Participant participant;
+  dds::Topic<surefoot_Command> command_topic;
+  dds::Topic<surefoot_Reply> reply_topic;
+  dds::Topic<surefoot_Telemetry> telemetry_topic;
+  dds::Writer<surefoot_Command> commands;
+  dds::Reader<surefoot_Reply> replies;
+  dds::Reader<surefoot_Telemetry> telemetry;
+  std::uint64_t sequence = 0;
+};
+
+void ReportLatencies(benchmark::State& state, std::vector<double>& us) {
+  if (us.empty()) return;
+  std::sort(us.begin(), us.end());
+  auto at = [&](double q) { return us[static_cast<std::size_t>(q * static_cast<double>(us.size() - 1))]; };
+  state.counters["p50_us"] = at(0.50);
+  state.counters["p99_us"] = at(0.99);
+  state.counters["max_us"] = us.back();
+}
+
+void BM_CommandToHandoff(benchmark::State& state) {
+  Setup setup(10.0, "bench-handoff");
+  if (!setup.commands.WaitForReaders(1, seconds(10))) {
+    state.SkipWithError("the bridge's command reader did not match");
+    return;
+  }
+  std::vector<double> us;
+  std::uint64_t handed = 0;
+  for (auto _ : state) {
+    const surefoot_Command command = setup.Stand();
+    const auto start = Clock::now();
+    setup.commands.Write(command);
+    while (!(setup.handoff.Fetch() && setup.handoff.latest().id > handed)) {
+      std::this_thread::yield();  // two cores: leave one to the bridge and Cyclone
+    }
+    const auto end = Clock::now();
+    handed = setup.handoff.latest().id;
+    const double elapsed = std::chrono::duration<double>(end - start).count();
+    state.SetIterationTime(elapsed);
+    us.push_back(elapsed * 1e6);
+    std::this_thread::sleep_for(milliseconds(1));  // the bridge answers before the next one
+  }
+  ReportLatencies(state, us);
+}
+BENCHMARK(BM_CommandToHandoff)->UseManualTime()->Iterations(2000)->Unit(benchmark::kMicrosecond);
+
+void BM_CommandRoundTrip(benchmark::State& state) {
+  Setup setup(10.0, "bench-roundtrip");
+  if (!setup.commands.WaitForReaders(1, seconds(10)) || !setup.replies.WaitForWriters(1, seconds(10))) {
+    state.SkipWithError("the bridge did not match");
+    return;
+  }
+  std::vector<double> us;
+  for (auto _ : state) {
+    const surefoot_Command command = setup.Stand();
+    const auto start = Clock::now();
+    setup.commands.Write(command);
+    bool answered = false;
+    while (!answered) {
+      setup.replies.TakeEach([&](const surefoot_Reply& reply, const dds_sample_info_t&) {
+        answered = answered || reply.sequence_number == command.sequence_number;
+      });
+      if (!answered) std::this_thread::yield();
+    }
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    state.SetIterationTime(elapsed);
+    us.push_back(elapsed * 1e6);
+    std::this_thread::sleep_for(milliseconds(1));  // as in BM_CommandToHandoff
+  }
+  ReportLatencies(state, us);
+}
+BENCHMARK(BM_CommandRoundTrip)->UseManualTime()->Iterations(2000)->Unit(benchmark::kMicrosecond);
+
+void BM_TelemetryRate(benchmark::State& state) {
+  const double rate = static_cast<double>(state.range(0));
+  Setup setup(rate, "bench-telemetry-" + std::to_string(state.range(0)));
+  if (!setup.telemetry.WaitForWriters(1, seconds(10))) {
+    state.SkipWithError("the bridge's telemetry writer did not match");
+    return;
+  }
+  std::this_thread::sleep_for(milliseconds(200));  // the writer has matched the reader too
+  for (auto _ : state) {
+    setup.telemetry.TakeEach([](const surefoot_Telemetry&, const dds_sample_info_t&) {});
+    const auto published_before = setup.bridge.stats().telemetry_published;
+    std::uint64_t received = 0;
+    const auto start = Clock::now();
+    while (Clock::now() - start < seconds(2)) {
+      received += static_cast<std::uint64_t>(
+          setup.telemetry.TakeEach([](const surefoot_Telemetry&, const dds_sample_info_t&) {}));
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    const auto published = setup.bridge.stats().telemetry_published - published_before;
+    state.counters["published_per_s"] = static_cast<double>(published) / elapsed;
+    state.counters["received_per_s"] = static_cast<double>(received) / elapsed;
+    state.counters["lost_fraction"] =
+        published > 0 ? 1.0 - static_cast<double>(received) / static_cast<double>(published) : 0.0;
+    state.counters["late_ticks"] = static_cast<double>(setup.bridge.stats().telemetry_late);
+  }
+}
+BENCHMARK(BM_TelemetryRate)->Arg(50)->Arg(250)->Arg(1000)->Iterations(1)->Unit(benchmark::kSecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
