@@ -287,7 +287,8 @@ class Runner {
       link.OpenEvents();
     }
     if (!link.commands().WaitForReaders(1, timeout_)) return NoDaemon();
-    const auto reply = Send(link, kind, /*interruptible=*/true);
+    // A walk's answer is awaited even after Ctrl-C: if it was accepted, the walk loop stops it.
+    const auto reply = Send(link, kind, /*interruptible=*/kind != surefoot_CMD_WALK);
     if (!reply) return kExitTimeout;
     if (!reply->accepted) return kExitRefused;
     return kind == surefoot_CMD_WALK ? Walk(link, reply->command_id) : kExitOk;
@@ -403,7 +404,7 @@ class Runner {
   }
 
   // Sends a command and prints the reply; nullopt (after printing why) if none came in time.
-  // `interruptible`: Ctrl-C ends the wait (not for the stop that ends a walk).
+  // `interruptible`: Ctrl-C ends the wait (not for a walk, nor for the stop that ends one).
   std::optional<surefoot_Reply> Send(const Link& link, surefoot_CommandKind kind,
                                      bool interruptible) {
     const surefoot_Command command = Make(kind);
@@ -422,9 +423,13 @@ class Runner {
       if (!reply) std::this_thread::sleep_for(milliseconds(1));
     }
     if (!reply) {
-      Problem("timeout", "surefootd for robot '" + options_.robot + "' did not answer " + name +
-                             " #" + std::to_string(command.sequence_number) + " within " +
-                             Format(options_.timeout_s) + " s");
+      Problem("timeout", (interruptible && interrupted_.load()
+                              ? "interrupted before surefootd for robot '" + options_.robot +
+                                    "' answered " + name + " #" +
+                                    std::to_string(command.sequence_number)
+                              : "surefootd for robot '" + options_.robot + "' did not answer " +
+                                    name + " #" + std::to_string(command.sequence_number) +
+                                    " within " + Format(options_.timeout_s) + " s"));
       return std::nullopt;
     }
     if (options_.json) {

@@ -71,6 +71,17 @@ void Listener::OnLivelinessChanged(LivelinessFn fn) {
   dds_lset_liveliness_changed(listener_, &Listener::LivelinessThunk);
 }
 
+void Listener::OnRequestedIncompatibleQos(IncompatibleQosFn fn) {
+  incompatible_qos_ = std::move(fn);
+  dds_lset_requested_incompatible_qos(listener_, &Listener::IncompatibleQosThunk);
+}
+
+void Listener::IncompatibleQosThunk(dds_entity_t /*reader*/,
+                                    const dds_requested_incompatible_qos_status_t status,
+                                    void* arg) {
+  static_cast<Listener*>(arg)->incompatible_qos_(status);
+}
+
 void Listener::LivelinessThunk(dds_entity_t /*reader*/,
                                const dds_liveliness_changed_status_t status, void* arg) {
   static_cast<Listener*>(arg)->liveliness_(status);

@@ -93,20 +93,27 @@ class Participant : public Entity {
 class Listener {
  public:
   using LivelinessFn = std::function<void(const dds_liveliness_changed_status_t&)>;
+  /// A writer did not match for a QoS policy (Cyclone counts partition mismatches too).
+  using IncompatibleQosFn = std::function<void(const dds_requested_incompatible_qos_status_t&)>;
 
   Listener();
   Listener(const Listener&) = delete;
   Listener& operator=(const Listener&) = delete;
   ~Listener();
 
+  /// Set before the listener is given to an entity.
   void OnLivelinessChanged(LivelinessFn fn);
+  void OnRequestedIncompatibleQos(IncompatibleQosFn fn);
   const dds_listener_t* get() const { return listener_; }
 
  private:
   static void LivelinessThunk(dds_entity_t reader, const dds_liveliness_changed_status_t status,
                               void* arg);
+  static void IncompatibleQosThunk(dds_entity_t reader,
+                                   const dds_requested_incompatible_qos_status_t status, void* arg);
   dds_listener_t* listener_;
   LivelinessFn liveliness_;
+  IncompatibleQosFn incompatible_qos_;
 };
 
 /// Maps a generated C type to its topic: specialised in idl/dds_topics.h for each Surefoot type

@@ -40,16 +40,16 @@ class QosTest : public ::testing::Test {
     listener_.OnLivelinessChanged([this](const dds_liveliness_changed_status_t& status) {
       alive_.store(static_cast<int>(status.alive_count));
     });
+    // Each refusal is reported on its own (tests running in parallel cause partition ones).
+    listener_.OnRequestedIncompatibleQos([this](const dds_requested_incompatible_qos_status_t& status) {
+      if (status.last_policy_id == DDS_LIVELINESS_QOS_POLICY_ID) refused_for_liveliness_.store(true);
+    });
     reader_ = std::make_unique<Reader<surefoot_Command>>(
         daemon_, command_topic_, CommandReaderQos(robot_, kDefaultMaxOperatorLease), &listener_);
   }
 
   // Whether the daemon's reader has refused a writer for its liveliness QoS.
-  bool RefusedForLiveliness() const {
-    dds_requested_incompatible_qos_status_t status{};
-    dds_get_requested_incompatible_qos_status(reader_->handle(), &status);
-    return status.total_count > 0 && status.last_policy_id == DDS_LIVELINESS_QOS_POLICY_ID;
-  }
+  bool RefusedForLiveliness() const { return refused_for_liveliness_.load(); }
 
   struct Operator {
     Participant participant;
@@ -66,6 +66,7 @@ class QosTest : public ::testing::Test {
   Topic<surefoot_Command> command_topic_;
   Listener listener_;
   std::atomic<int> alive_{0};
+  std::atomic<bool> refused_for_liveliness_{false};
   std::unique_ptr<Reader<surefoot_Command>> reader_;
 };
 

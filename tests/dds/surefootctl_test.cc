@@ -119,13 +119,14 @@ class SurefootctlBridgeTest : public ::testing::Test {
     ASSERT_TRUE(Eventually([&] { return robot_.mode() == OperatorMode::kStanding; }));
   }
 
-  // Starts `surefootctl walk ARGS` and waits until the robot walks.
+  // Starts `surefootctl walk ARGS` and waits until the robot walks and the client has its reply.
   std::unique_ptr<ChildProcess> StartWalk(std::initializer_list<std::string> args) {
     std::vector<std::string> argv = Command({"walk"});
     argv.insert(argv.end(), args);
     auto walk = std::make_unique<ChildProcess>(argv);
-    EXPECT_TRUE(Eventually([&] { return robot_.mode() == OperatorMode::kWalking; }))
-        << walk->Peek().out << walk->Peek().err;
+    EXPECT_TRUE(Eventually([&] {
+      return robot_.mode() == OperatorMode::kWalking && Contains(walk->Peek().out, "walk: accepted");
+    })) << walk->Peek().out << walk->Peek().err;
     return walk;
   }
 
