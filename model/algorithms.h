@@ -46,11 +46,12 @@ Vector3 CalcLegBiasTorques(const RobotModel& model, const Configuration& config,
 const Vector3& CalcCenterOfMass(const RobotModel& model, RobotData* data);
 
 /// Centroidal momentum matrix A_G (6x18): h_G = A_G v, linear momentum then angular momentum about
-/// the total CoM, both in W. Requires CalcForwardKinematics; also writes p_WCm.
+/// the total CoM, both in W. Self-contained (composite inertias, as in CRBA); also writes p_WCm.
 const Matrix6x18& CalcCentroidalMomentumMatrix(const RobotModel& model, const Configuration& config,
                                                RobotData* data);
 
-/// Kinetic energy 1/2 v^T M v summed over the bodies (an independent check of CRBA).
+/// Kinetic energy, J: the sum over the bodies of 1/2 v_i^T I_i v_i (equals 1/2 v^T M v; it is
+/// computed independently of CRBA, so each checks the other).
 double CalcKineticEnergy(const RobotModel& model, const Configuration& config, const Vector18& v,
                          RobotData* data);
 
@@ -68,10 +69,17 @@ enum class IkStatus : std::uint8_t {
 };
 
 /// Analytic 3-DoF inverse kinematics of `leg` for a foot target p_BF in B, knee-backward branch
-/// (calf angle negative, as on the Aliengo). Writes the angles to *q_leg: the exact solution when
-/// kOk; the closest reachable/limited pose otherwise, so a caller may still use it with care.
+/// (calf angle negative, as on the Aliengo) with the foot below the thigh axis in the leg plane
+/// (the other branch needs the hip near +-pi). Uses LegGeometry. Writes the angles to *q_leg: the
+/// exact solution when kOk; otherwise the pose for the nearest reachable target (kOutOfReach) or
+/// the solution clamped to the joint limits (kJointLimit), so a caller may still use it with care.
+/// The thigh angle is returned in [lower, lower + 2 pi) when that meets its limits.
 IkStatus SolveLegInverseKinematics(const RobotModel& model, int leg, const Vector3& p_BF,
                                    Vector3* q_leg);
+
+/// Height of the trunk origin above flat ground, m, with the base level and the joints at
+/// `q`: -min over the legs of p_BF.z plus the foot radius (the lowest foot touches the ground).
+double CalcStandingHeight(const RobotModel& model, const Vector12& q);
 
 /// Nominal standing joint angles (hip, thigh, calf) = (0, 0.67, -1.3) for every leg (Unitree's
 /// stand pose; PARAMETERS.md section 7).

@@ -11,6 +11,7 @@
 /// - Generalized velocity v in R^18 = (v_B, w_B, qd): the base's linear velocity of its origin and
 ///   its angular velocity, both expressed in B (Pinocchio's free-flyer convention), then the 12
 ///   joint rates. Generalized forces are dual to v (a base wrench in B, then joint torques).
+/// - Spatial vectors are ordered (linear; angular) like v: a motion is (v; w), a force (f; n).
 /// - SI units throughout.
 
 #include <array>
@@ -35,9 +36,10 @@ inline constexpr int kNumBodies = 1 + kNumJoints;  // 13
 enum class Leg : std::uint8_t { kFR = 0, kFL = 1, kRR = 2, kRL = 3 };
 enum class LegJoint : std::uint8_t { kHip = 0, kThigh = 1, kCalf = 2 };
 
-/// "FR", "FL", "RR", "RL".
+/// "FR", "FL", "RR", "RL". Precondition: 0 <= leg < 4 (aborts otherwise).
 std::string_view LegName(int leg);
 /// "FR_hip_joint" ... "RL_calf_joint", the URDF names, in Surefoot's joint order.
+/// Precondition: 0 <= joint < 12 (aborts otherwise).
 std::string_view JointName(int joint);
 constexpr int JointIndex(int leg, int joint_in_leg) { return kJointsPerLeg * leg + joint_in_leg; }
 constexpr int BodyIndex(int leg, int joint_in_leg) { return 1 + JointIndex(leg, joint_in_leg); }
@@ -45,6 +47,7 @@ constexpr int BodyIndex(int leg, int joint_in_leg) { return 1 + JointIndex(leg, 
 using Vector3 = Eigen::Vector3d;
 using Matrix3 = Eigen::Matrix3d;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
 using Vector12 = Eigen::Matrix<double, 12, 1>;
 using Vector18 = Eigen::Matrix<double, 18, 1>;
 using Matrix18 = Eigen::Matrix<double, 18, 18>;
@@ -54,12 +57,13 @@ using Isometry3 = Eigen::Isometry3d;
 
 /// Mass properties of one body: a value.
 struct SpatialInertia {
-  double mass = 0.0;   ///< kg
+  double mass = 0.0;                ///< kg
   Vector3 p_BCm = Vector3::Zero();  ///< centre of mass in the body frame, m
   Matrix3 I_BCm = Matrix3::Zero();  ///< rotational inertia about the CoM, in the body frame, kg m^2
 };
 
-/// Position, velocity and effort limits of one joint: a value.
+/// Position, velocity and effort limits of one joint: a value. A continuous URDF joint has
+/// lower = -inf and upper = +inf.
 struct JointLimits {
   double lower = 0.0;     ///< rad
   double upper = 0.0;     ///< rad
@@ -69,23 +73,36 @@ struct JointLimits {
 
 /// One body of the dynamic tree: a value.
 struct Body {
-  std::string name;         ///< URDF link name (the moving link; merged fixed links listed below)
-  int parent = -1;          ///< index of the parent body, -1 for the base
-  Isometry3 X_PJ = Isometry3::Identity();  ///< joint frame in the parent body frame at q = 0
-  Vector3 axis_J = Vector3::UnitX();       ///< unit joint axis in the joint (= child) frame
-  SpatialInertia inertia;   ///< the link plus every fixed link merged into it
-  std::string merged;       ///< names of the merged fixed links, comma separated (for reports)
+  std::string name;        ///< URDF link name (the moving link; merged fixed links listed below)
+  std::string joint_name;  ///< URDF joint that moves it ("" for the base)
+  int parent = -1;         ///< index of the parent body, -1 for the base
+  Isometry3 X_PJ = Isometry3::Identity();  ///< joint frame (= body frame) in the parent body frame at q = 0
+  Vector3 axis_J = Vector3::UnitX();       ///< unit joint axis in the joint (= body) frame
+  SpatialInertia inertia;  ///< the link plus every fixed link merged into it
+  Matrix6 I_spatial = Matrix6::Zero();  ///< the same as a 6x6 spatial inertia about the body origin
+  std::string merged;      ///< names of the merged fixed links, comma separated (for reports)
 };
 
-/// The immutable model of the quadruped. An identity would be wasteful to copy around, but it is a
-/// plain value: copyable, and never modified after Load*.
+/// The kinematic figures of one leg that the analytic IK relies on (validated at load): hip axis
+/// x through p_BHip; thigh joint at (0, hip_to_thigh_y, 0) in the hip frame, axis y; calf joint at
+/// (0, 0, -thigh_length) in the thigh frame, axis y; foot at (0, 0, -calf_length) in the calf frame.
+struct LegGeometry {
+  Vector3 p_BHip = Vector3::Zero();  ///< m, in B
+  double hip_to_thigh_y = 0.0;       ///< m, signed (+ left legs)
+  double thigh_length = 0.0;         ///< m
+  double calf_length = 0.0;          ///< m
+};
+
+/// The immutable model of the quadruped: a value (copyable), never modified after Load*.
 class RobotModel {
  public:
-  /// Parses the URDF at `path`. Throws std::runtime_error naming the file and the problem when the
-  /// file is missing or malformed, or when it is not an Aliengo-like quadruped: a tree with a base
-  /// link `trunk` (or the URDF root), twelve revolute/continuous leg joints with Surefoot's names,
-  /// every moving link with a finite, positive-definite inertial, and a foot link per leg with a
-  /// sphere collision.
+  /// Parses the URDF at `path`. Throws std::runtime_error naming the file and the problem (link or
+  /// joint, value) when the file is missing or malformed, or when it is not an Aliengo-like
+  /// quadruped: a tree with a base link `trunk` (or the URDF root), twelve revolute/continuous leg
+  /// joints with Surefoot's names and the leg geometry of LegGeometry, every moving link with a
+  /// finite, positive-mass, positive-definite inertial, and a foot link `<LEG>_foot` per leg, fixed
+  /// to its calf, with a sphere collision. Not real-time; serialised internally (urdfdom reports
+  /// through a process-wide console_bridge handler, which is borrowed while parsing).
   static RobotModel LoadFromFile(const std::filesystem::path& path);
   /// The same from URDF text; `source` names it in error messages.
   static RobotModel LoadFromString(std::string_view urdf_xml, std::string_view source);
@@ -97,9 +114,11 @@ class RobotModel {
   const JointLimits& joint_limits(int joint) const { return limits_[static_cast<std::size_t>(joint)]; }
   /// Foot centre in the calf body frame of `leg`.
   const Vector3& p_CalfFoot(int leg) const { return p_calf_foot_[static_cast<std::size_t>(leg)]; }
+  const LegGeometry& leg_geometry(int leg) const { return legs_[static_cast<std::size_t>(leg)]; }
   /// Foot contact sphere radius, m.
   double foot_radius() const { return foot_radius_; }
-  /// Trunk collision box (length x, width y, height z), m, centred at `p_BTrunkBox`.
+  /// Trunk collision box (length x, width y, height z), m, centred at `p_BTrunkBox`; zero when the
+  /// base link has no box collision.
   const Vector3& trunk_box_size() const { return trunk_box_size_; }
   const Vector3& p_BTrunkBox() const { return p_b_trunk_box_; }
   /// Sum of all URDF masses, kg.
@@ -116,14 +135,15 @@ class RobotModel {
   std::array<Body, kNumBodies> bodies_{};
   std::array<JointLimits, kNumJoints> limits_{};
   std::array<Vector3, kNumLegs> p_calf_foot_{};
+  std::array<LegGeometry, kNumLegs> legs_{};
   double foot_radius_ = 0.0;
   Vector3 trunk_box_size_ = Vector3::Zero();
   Vector3 p_b_trunk_box_ = Vector3::Zero();
   double total_mass_ = 0.0;
 };
 
-/// The mutable workspace of the model algorithms, sized once from the model: one per thread.
-/// An algorithm fills the fields its documentation names; nothing here allocates after
+/// The mutable workspace of the model algorithms, sized once from the model: a value, one per
+/// thread. An algorithm fills the fields its documentation names; nothing here allocates after
 /// construction. Values are meaningful only after the algorithm that writes them has run.
 struct RobotData {
   explicit RobotData(const RobotModel& model);
@@ -140,17 +160,17 @@ struct RobotData {
   Matrix18 M;
   // Written by CalcInverseDynamics / CalcNonlinearEffects (RNEA): generalized forces.
   Vector18 tau;
-  // Written by CalcCenterOfMass.
+  // Written by CalcCenterOfMass and CalcCentroidalMomentumMatrix.
   Vector3 p_WCm;                ///< total CoM in W
   // Written by CalcCentroidalMomentumMatrix: h_G = A_G v, (linear; angular about the CoM) in W.
   Matrix6x18 A_G;
 
-  // Scratch for the recursions (spatial quantities per body); not part of the results.
-  std::array<Vector6, kNumBodies> scratch_v;
-  std::array<Vector6, kNumBodies> scratch_a;
-  std::array<Vector6, kNumBodies> scratch_f;
-  std::array<Eigen::Matrix<double, 6, 6>, kNumBodies> scratch_I;
-  std::array<Eigen::Matrix<double, 6, 6>, kNumBodies> scratch_Ic;
+  // Scratch for the recursions (spatial quantities per body, in body coordinates); not results.
+  std::array<Isometry3, kNumBodies> scratch_X_PBody;  ///< pose of each body in its parent at q
+  std::array<Vector6, kNumBodies> scratch_v;   ///< body velocities
+  std::array<Vector6, kNumBodies> scratch_a;   ///< body accelerations (gravity included)
+  std::array<Vector6, kNumBodies> scratch_f;   ///< forces transmitted by each joint
+  std::array<Matrix6, kNumBodies> scratch_Ic;  ///< composite inertias of the subtrees
   std::array<Vector6, kNumBodies> scratch_S;   ///< joint motion subspace per body, in the body frame
 };
 
