@@ -38,7 +38,8 @@ const Vector18& CalcNonlinearEffects(const RobotModel& model, const Configuratio
                                      const Vector18& v, const Vector3& g_W, RobotData* data);
 
 /// The bias torques h_i(q, qd, g) of one leg's three joints, as the paper's contact-force estimate
-/// f_i = -(J_i^T)^-1 (tau_i - h_i) needs them: the leg's rows of CalcNonlinearEffects.
+/// f_i = -(J_i^T)^-1 (tau_i - h_i) needs them: the leg's rows of CalcNonlinearEffects (it runs the
+/// whole RNEA and overwrites data->tau; call CalcNonlinearEffects once when all four are needed).
 Vector3 CalcLegBiasTorques(const RobotModel& model, const Configuration& config, const Vector18& v,
                            const Vector3& g_W, int leg, RobotData* data);
 

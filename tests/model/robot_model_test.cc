@@ -16,6 +16,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <urdf_parser/urdf_parser.h>
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
 
 #include "model/algorithms.h"
 #include "model/spatial.h"
@@ -252,6 +255,10 @@ TEST(RobotModelTest, ACycleIsRefusedAsNotATree) {
   const std::string urdf = Edited(
       "</robot>",
       R"(<joint name="loop" type="fixed"><parent link="FR_foot"/><child link="trunk"/></joint></robot>)");
+#if defined(__SANITIZE_ADDRESS__)
+  // urdfdom leaks the links of a cyclic graph (a shared_ptr ring) when it refuses it.
+  const __lsan::ScopedDisabler urdfdom_leaks_cycles;
+#endif
   EXPECT_THAT(LoadError(urdf), AllOf(HasSubstr("bad.urdf"), HasSubstr("not a valid tree")));
 }
 
