@@ -122,7 +122,7 @@ TEST(ScenarioLoader, RefusesAnUnknownKey) {
 
 TEST(ScenarioLoader, RefusesAMissingKey) {
   EXPECT_EQ(Refusal(Replace(kValid, "  max_tilt: 0.5\n", "")),
-            "test.yaml:17: terrain.max_tilt: missing required key: got nothing, allowed a number in (0, 1.5]");
+            "test.yaml:16: terrain.max_tilt: missing required key: got nothing, allowed a number in (0, 1.5]");
 }
 
 TEST(ScenarioLoader, RefusesAWrongType) {
