@@ -1,0 +1,12 @@
+#pragma once
+// Counts heap allocations (global operator new is replaced in alloc_counter.cc) so that a test can
+// prove a real-time call allocates nothing.
+
+#include <cstddef>
+
+namespace surefoot::testing {
+
+/// Allocations made since the program started (all threads).
+std::size_t AllocationCount();
+
+}  // namespace surefoot::testing
