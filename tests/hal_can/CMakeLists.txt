@@ -11,3 +11,16 @@ surefoot_add_gtest(hal_can_test
           can_hardware_config_test.cc alloc_counter.cc
   DEPS surefoot::hal_can
   LABELS hal)
+
+# Registered by hand rather than with surefoot_add_gtest: every hil test shares vcan0, so they take
+# the `vcan` resource lock and never run at the same time, even under ctest -j.
+add_executable(hal_can_hil_test
+  socket_can_hil_test.cc can_hardware_hil_test.cc fake_motors.cc vcan.cc alloc_counter.cc)
+target_link_libraries(hal_can_hil_test PRIVATE surefoot::hal_can GTest::gtest GTest::gtest_main Threads::Threads)
+target_include_directories(hal_can_hil_test PRIVATE ${SUREFOOT_SOURCE_ROOT})
+surefoot_target_defaults(hal_can_hil_test)
+include(GoogleTest)
+gtest_discover_tests(hal_can_hil_test
+  WORKING_DIRECTORY ${SUREFOOT_SOURCE_ROOT}
+  PROPERTIES LABELS hil TIMEOUT 120 RESOURCE_LOCK vcan
+  DISCOVERY_TIMEOUT 60)

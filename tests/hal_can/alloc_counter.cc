@@ -1,19 +1,19 @@
 #include "tests/hal_can/alloc_counter.h"
 
-#include <atomic>
 #include <cstdlib>
 #include <new>
 
 namespace {
-std::atomic<std::size_t> g_allocations{0};
+// Per thread, so that a helper thread of the test (a fake motor bus) does not count.
+thread_local std::size_t t_allocations = 0;
 }
 
 namespace surefoot::testing {
-std::size_t AllocationCount() { return g_allocations.load(); }
+std::size_t AllocationCount() { return t_allocations; }
 }  // namespace surefoot::testing
 
 void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++t_allocations;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }

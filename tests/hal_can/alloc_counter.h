@@ -6,7 +6,7 @@
 
 namespace surefoot::testing {
 
-/// Allocations made since the program started (all threads).
+/// Allocations made by the calling thread since it started.
 std::size_t AllocationCount();
 
 }  // namespace surefoot::testing
