@@ -48,10 +48,13 @@ script_hash=$(sha256sum "${BASH_SOURCE[0]}" | cut -c1-16)
 
 # --- the kernel and initramfs, cached: reuse a complete cache without asking apt at all ---
 kernel_dir=""
-if [ -f "$cache/current" ]; then
-  kernel_dir=$cache/$(cat "$cache/current")
-  [ -f "$kernel_dir/stamp" ] && [ "$(cat "$kernel_dir/stamp")" = "$script_hash" ] || kernel_dir=""
-fi
+find_cached_kernel() {
+  kernel_dir=""
+  if [ -f "$cache/current" ]; then
+    kernel_dir=$cache/$(cat "$cache/current")
+    [ -f "$kernel_dir/stamp" ] && [ "$(cat "$kernel_dir/stamp")" = "$script_hash" ] || kernel_dir=""
+  fi
+}
 
 prepare_kernel() {
   local pkg deb work tree
@@ -169,7 +172,12 @@ EOF
   rm -rf "$root"
 }
 
+# One preparation at a time per cache (two test runs may start together).
+exec 9>"$cache/.lock"
+flock 9
+find_cached_kernel
 [ -n "$kernel_dir" ] || prepare_kernel
+flock -u 9
 
 # --- the job: a script in the shared build tree, so the command needs no quoting on the kernel line ---
 job=$(mktemp "$cache/job.XXXXXX")
