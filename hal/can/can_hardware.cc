@@ -59,14 +59,20 @@ std::string CanHardware::CheckConfig() const {
     out << "max_missed_replies = " << config_.max_missed_replies << "; allowed: 1..1000\n";
   }
 
-  std::array<bool, config::kNumLegs> used{};
+  const int num_buses = static_cast<int>(config_.buses.size());
+  if (num_buses < 1 || num_buses > config::kMaxBuses) {
+    out << "buses: " << num_buses << " buses; allowed: 1.." << config::kMaxBuses << "\n";
+  }
+  const auto bus_ok = [&](int b) { return b >= 0 && b < num_buses && b < config::kMaxBuses; };
+  const std::string bus_range = "allowed: 0.." + std::to_string(num_buses - 1) + " (index into buses)";
+  std::array<bool, config::kMaxBuses> used{};
   for (int j = 0; j < kNumJoints; ++j) {
     const int b = config_.joints[j].bus;
-    if (b >= 0 && b < config::kNumLegs) used[b] = true;
+    if (bus_ok(b)) used[b] = true;
   }
   const int imu_bus = config_.imu.bus;
-  if (imu_bus >= 0 && imu_bus < config::kNumLegs) used[imu_bus] = true;
-  for (int b = 0; b < config::kNumLegs; ++b) {
+  if (bus_ok(imu_bus)) used[imu_bus] = true;
+  for (int b = 0; b < std::min(num_buses, config::kMaxBuses); ++b) {
     if (!used[b]) continue;
     const config::BusConfig& bus = config_.buses[b];
     const std::string field = "buses[" + std::to_string(b) + "]";
@@ -92,14 +98,12 @@ std::string CanHardware::CheckConfig() const {
   for (int j = 0; j < kNumJoints; ++j) {
     const config::JointConfig& joint = config_.joints[j];
     const std::string field = JointLabel(config_, j);
-    const bool bus_ok = joint.bus >= 0 && joint.bus < config::kNumLegs;
-    if (!bus_ok) {
-      out << field << ".bus = " << joint.bus << "; allowed: 0.." << config::kNumLegs - 1 << "\n";
-    }
+    const bool joint_bus_ok = bus_ok(joint.bus);
+    if (!joint_bus_ok) out << field << ".bus = " << joint.bus << "; " << bus_range << "\n";
     if (joint.motor_id < 1 || joint.motor_id > kMaxMotorId) {
       out << field << ".motor_id = " << joint.motor_id << "; allowed: 1.." << kMaxMotorId
           << " (the reply carries the motor id in one byte)\n";
-    } else if (bus_ok) {
+    } else if (joint_bus_ok) {
       if (joint.motor_id == config_.buses[joint.bus].host_id) {
         out << field << ".motor_id = " << joint.motor_id << " is buses[" << joint.bus
             << "].host_id; a motor needs an id of its own\n";
@@ -139,8 +143,8 @@ std::string CanHardware::CheckConfig() const {
     }
   }
 
-  if (imu_bus < 0 || imu_bus >= config::kNumLegs) {
-    out << "imu.bus = " << imu_bus << "; allowed: 0.." << config::kNumLegs - 1 << "\n";
+  if (!bus_ok(imu_bus)) {
+    out << "imu.bus = " << imu_bus << "; " << bus_range << "\n";
   } else {
     const int base = config_.imu.base_id;
     if (base < 0 || base + kImuFrameCount - 1 > static_cast<int>(kStandardIdMask)) {
@@ -180,9 +184,9 @@ TransitionStatus CanHardware::Configure() {
     return TransitionStatus::kError;
   }
   std::vector<std::unique_ptr<Bus>> buses;
-  std::array<Bus*, config::kNumLegs> by_index{};
+  std::array<Bus*, config::kMaxBuses> by_index{};
   try {
-    for (int b = 0; b < config::kNumLegs; ++b) {
+    for (int b = 0; b < static_cast<int>(config_.buses.size()); ++b) {
       bool used = config_.imu.bus == b;
       for (const auto& joint : config_.joints) used = used || joint.bus == b;
       if (!used) continue;
@@ -235,7 +239,7 @@ void CanHardware::SendSpecialToAll(SpecialCommand special) {
 
 template <typename Done>
 void CanHardware::WaitFor(Clock::time_point deadline, Done done) {
-  std::array<pollfd, config::kNumLegs> fds{};
+  std::array<pollfd, config::kMaxBuses> fds{};
   for (std::size_t i = 0; i < buses_.size(); ++i) fds[i] = {buses_[i]->socket->fd(), POLLIN, 0};
   Drain();
   while (!done()) {
@@ -507,7 +511,7 @@ CycleStatus CanHardware::Write(const RobotCommand& command) {
 }
 
 const BusCounters& CanHardware::counters(int bus) const {
-  if (bus < 0 || bus >= config::kNumLegs || bus_of_index_[bus] == nullptr) return no_counters_;
+  if (bus < 0 || bus >= config::kMaxBuses || bus_of_index_[bus] == nullptr) return no_counters_;
   return bus_of_index_[bus]->counters;
 }
 

@@ -113,7 +113,7 @@ class CanHardware final : public Hardware {
   std::atomic<int> rt_bus_{-1};
 
   std::vector<std::unique_ptr<Bus>> buses_;     // in use, set up by Configure
-  std::array<Bus*, config::kNumLegs> bus_of_index_{};  // config bus index -> Bus, or nullptr
+  std::array<Bus*, config::kMaxBuses> bus_of_index_{};  // config bus index -> Bus, or nullptr
   Bus* imu_bus_ = nullptr;
   ImuAssembler imu_;
   ImuState imu_state_{};

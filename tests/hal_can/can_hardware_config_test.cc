@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "config/config_loader.h"
 #include "tests/hal_can/test_config.h"
 
 namespace surefoot::hal::can {
@@ -29,10 +30,15 @@ TEST(CanHardwareInit, AcceptsTheTestConfig) {
   EXPECT_EQ(hw.lifecycle(), Lifecycle::kUnconfigured);
 }
 
+TEST(CanHardwareInit, AcceptsTheShippedRobotConfig) {
+  CanHardware hw(config::LoadRobotConfig(SUREFOOT_SOURCE_DIR "/config/robot.yaml"));
+  EXPECT_EQ(hw.Init(), TransitionStatus::kOk) << hw.last_error();
+}
+
 TEST(CanHardwareInit, RefusesABusIndexOutOfRange) {
   auto config = OneBusConfig("vcan0");
   config.joints[4].bus = 7;
-  EXPECT_TRUE(Mentions(InitError(config), "joints[4] (FL_thigh_joint).bus = 7; allowed: 0..3"));
+  EXPECT_TRUE(Mentions(InitError(config), "joints[4] (FL_thigh_joint).bus = 7; allowed: 0..0 (index into buses)"));
 }
 
 TEST(CanHardwareInit, RefusesAMotorIdTheReplyCannotCarry) {
@@ -79,12 +85,19 @@ TEST(CanHardwareInit, RefusesJointLimitsOutsideTheMotorRange) {
                        "outside motor_models[0] ('test_mit') p range [-12.5, 12.5] rad"));
 }
 
+TEST(CanHardwareInit, RefusesAConfigWithoutBuses) {
+  auto config = OneBusConfig("vcan0");
+  config.buses.clear();
+  EXPECT_TRUE(Mentions(InitError(config), "buses: 0 buses; allowed: 1..8"));
+}
+
 TEST(CanHardwareInit, RefusesAnEmptyInterfaceName) {
   EXPECT_TRUE(Mentions(InitError(OneBusConfig("")), "buses[0].interface = '' (0 characters)"));
 }
 
 TEST(CanHardwareInit, RefusesTwoBusesOnOneInterface) {
   auto config = OneBusConfig("vcan0");
+  config.buses.resize(2);
   config.buses[1].interface = "vcan0";
   config.joints[3].bus = 1;
   EXPECT_TRUE(Mentions(InitError(config), "buses[1].interface = 'vcan0' is also buses[0].interface"));

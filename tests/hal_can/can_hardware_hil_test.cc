@@ -15,6 +15,8 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <thread>
+#include <vector>
 
 #include "tests/hal_can/alloc_counter.h"
 #include "tests/hal_can/fake_motors.h"
@@ -32,6 +34,16 @@ constexpr double kVelocityQuantum = 130.0 / 4095.0;
 constexpr double kTorqueQuantum = 36.0 / 4095.0;
 constexpr double kGainQuantum = 500.0 / 4095.0;
 constexpr double kKdQuantum = 5.0 / 4095.0;
+
+// Waits up to a second for `done`, which a helper thread makes true.
+template <typename Done>
+bool Eventually(Done done) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  while (!done() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return done();
+}
 
 FakeMotors::Motor MotorState(int j) { return {0.05 * (j + 1) - 0.3, 0.1 * j - 0.5, 0.2 * j - 1.0}; }
 
@@ -142,7 +154,7 @@ TEST_F(CanHardwareHil, ActivateRefusesWhenAMotorIsMissing) {
             std::string::npos)
       << hw_->last_error();
   EXPECT_EQ(hw_->lifecycle(), Lifecycle::kInactive);
-  EXPECT_EQ(fake_->exits(1), 1);
+  EXPECT_TRUE(Eventually([&] { return fake_->exits(1) == 1; }));  // Activate does not wait for these
 }
 
 TEST_F(CanHardwareHil, SilentBusRaisesTheFaultAfterMaxMissedReplies) {
@@ -266,6 +278,53 @@ TEST_F(CanHardwareHil, CycleAllocatesNothing) {
   }
   EXPECT_EQ(surefoot::testing::AllocationCount(), before);
   EXPECT_GT(ok, 990);
+}
+
+}  // namespace
+}  // namespace surefoot::hal::can
+
+namespace surefoot::hal::can {
+namespace {
+
+// The default layout: one bus per leg, motors 1..3 (hip, thigh, calf) on each, as on the Mini Cheetah.
+TEST(CanHardwareHilFourBuses, StandsOneBusPerLeg) {
+  SUREFOOT_NEED_VCAN(kBus);
+  const char* const kBuses[] = {"vcan0", "vcan1", "vcan2", "vcan3"};
+  for (const char* bus : kBuses) {
+    const std::string why = testing::VcanUnavailableReason(bus);
+    if (!why.empty()) GTEST_SKIP() << why << " (the VM runner and run-hil-tests.sh create vcan0..vcan3)";
+  }
+  config::RobotConfig config = testing::OneBusConfig(kBus);
+  config.reply_timeout = std::chrono::milliseconds(20);
+  config.buses.resize(4);
+  for (int b = 0; b < 4; ++b) config.buses[b].interface = kBuses[b];
+  for (int j = 0; j < kNumJoints; ++j) {
+    config.joints[j].bus = j / 3;
+    config.joints[j].motor_id = j % 3 + 1;
+  }
+  std::vector<std::unique_ptr<FakeMotors>> fakes;
+  for (int b = 0; b < 4; ++b) {
+    fakes.push_back(std::make_unique<FakeMotors>(kBuses[b], 0, testing::TestMotorModel(),
+                                                 ReplyFormat::kBasic, b == 0 ? config.imu.base_id : -1));
+    for (int m = 0; m < 3; ++m) fakes[b]->Add(static_cast<std::uint8_t>(m + 1), MotorState(3 * b + m));
+    fakes[b]->Start();
+  }
+  CanHardware hw(config);
+  ASSERT_EQ(hw.Init(), TransitionStatus::kOk) << hw.last_error();
+  ASSERT_EQ(hw.Configure(), TransitionStatus::kOk) << hw.last_error();
+  ASSERT_EQ(hw.Activate(), TransitionStatus::kOk) << hw.last_error();
+  RobotState state;
+  ASSERT_EQ(hw.Read(&state), CycleStatus::kOk) << hw.last_error();
+  for (int j = 0; j < kNumJoints; ++j) {
+    const double d = config.joints[j].direction;
+    EXPECT_NEAR(state.joints[j].position, d * MotorState(j).position + config.joints[j].zero_offset,
+                kPositionQuantum) << j;
+    EXPECT_TRUE(std::isnan(state.joints[j].temperature));  // 6-byte replies carry none
+  }
+  for (int b = 0; b < 4; ++b) {
+    EXPECT_EQ(hw.counters(b).garbage_frames, 0u) << b;
+    EXPECT_EQ(hw.counters(b).replies, 6u) << b;  // enter-motor-mode and the hold command, 3 motors
+  }
 }
 
 }  // namespace

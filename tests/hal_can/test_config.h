@@ -19,6 +19,7 @@ inline config::RobotConfig OneBusConfig(const std::string& interface) {
   static const char* const kLegs[] = {"FR", "FL", "RR", "RL"};
   config::RobotConfig config;
   config.motor_models = {TestMotorModel()};
+  config.buses.resize(1);
   config.buses[0].interface = interface;
   config.buses[0].host_id = 0;
   for (int j = 0; j < config::kNumJoints; ++j) {
