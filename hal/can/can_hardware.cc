@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <set>
 #include <sstream>
@@ -224,7 +225,8 @@ TransitionStatus CanHardware::Configure() {
   return TransitionStatus::kOk;
 }
 
-void CanHardware::SendSpecialToAll(SpecialCommand special) {
+std::string CanHardware::SendSpecialToAll(SpecialCommand special) {
+  std::string failed;
   for (auto& bus : buses_) {
     for (int k = 0; k < bus->num_joints; ++k) {
       const int j = bus->joints[k];
@@ -234,7 +236,13 @@ void CanHardware::SendSpecialToAll(SpecialCommand special) {
     const auto sent = bus->socket->Send(std::span<const CanFrame>(bus->tx.data(), bus->num_joints));
     bus->counters.frames_sent += sent.count;
     bus->counters.tx_refused += static_cast<std::uint64_t>(bus->num_joints) - sent.count;
+    if (sent.count < static_cast<std::size_t>(bus->num_joints)) {
+      failed += " bus " + std::to_string(bus->index) + " '" + bus->socket->interface() + "' (" +
+                ToString(sent.status) + (sent.error != 0 ? std::string(": ") + std::strerror(sent.error) : "") +
+                ")";
+    }
   }
+  return failed;
 }
 
 template <typename Done>
@@ -260,7 +268,12 @@ TransitionStatus CanHardware::Activate() {
     return TransitionStatus::kError;
   }
   fresh_.fill(false);
-  SendSpecialToAll(SpecialCommand::kEnterMotorMode);
+  if (const std::string failed = SendSpecialToAll(SpecialCommand::kEnterMotorMode); !failed.empty()) {
+    transition_error_ = "Activate: enter-motor-mode could not be sent on" + failed;
+    SendSpecialToAll(SpecialCommand::kExitMotorMode);
+    awaiting_.fill(false);
+    return TransitionStatus::kError;
+  }
   const auto all_fresh = [this] { return std::all_of(fresh_.begin(), fresh_.end(), [](bool f) { return f; }); };
   WaitFor(Clock::now() + options_.activate_timeout, all_fresh);
   if (!all_fresh()) {
@@ -291,7 +304,13 @@ TransitionStatus CanHardware::Activate() {
     hold.joints[j].position = state_.joints[j].position;
   }
   lifecycle_ = Lifecycle::kActive;
-  Write(hold);
+  if (Write(hold) == CycleStatus::kError) {
+    transition_error_ = "Activate: the first command could not be sent: " + last_error();
+    SendSpecialToAll(SpecialCommand::kExitMotorMode);
+    awaiting_.fill(false);
+    lifecycle_ = Lifecycle::kInactive;
+    return TransitionStatus::kError;
+  }
   transition_error_.clear();
   return TransitionStatus::kOk;
 }
@@ -313,18 +332,12 @@ TransitionStatus CanHardware::Deactivate() {
     return std::none_of(awaiting_.begin(), awaiting_.end(), [](bool a) { return a; });
   };
   WaitFor(Clock::now() + config_.reply_timeout, none_awaiting);
-  SendSpecialToAll(SpecialCommand::kExitMotorMode);
+  const std::string failed = SendSpecialToAll(SpecialCommand::kExitMotorMode);
   WaitFor(Clock::now() + config_.reply_timeout, none_awaiting);
   lifecycle_ = Lifecycle::kInactive;
-  std::ostringstream out;
-  for (const auto& bus : buses_) {
-    if (bus->counters.tx_refused > 0 && bus->io_failed) {
-      out << " bus " << bus->index << " '" << bus->socket->interface() << "'";
-    }
-  }
   awaiting_.fill(false);
-  if (!out.str().empty()) {
-    transition_error_ = "Deactivate: the exit-motor-mode frames could not be sent on" + out.str();
+  if (!failed.empty()) {
+    transition_error_ = "Deactivate: exit-motor-mode could not be sent on" + failed;
     return TransitionStatus::kError;
   }
   transition_error_.clear();

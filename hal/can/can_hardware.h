@@ -69,7 +69,7 @@ class CanHardware final : public Hardware {
   TransitionStatus Configure() override;
   /// Sends enter-motor-mode to every motor and waits (activate_timeout) for all replies; then
   /// command := measured state (zero gains at the measured position), sent once. If a motor does not
-  /// answer, sends exit-motor-mode to all and stays inactive.
+  /// answer, or a frame cannot be sent, sends exit-motor-mode to all and stays inactive.
   TransitionStatus Activate() override;
   /// Sends one damping command to every motor, then exit-motor-mode.
   TransitionStatus Deactivate() override;
@@ -99,7 +99,8 @@ class CanHardware final : public Hardware {
   /// Drains until `done()` or the deadline, polling every bus's socket.
   template <typename Done>
   void WaitFor(std::chrono::steady_clock::time_point deadline, Done done);
-  void SendSpecialToAll(SpecialCommand special);
+  /// Sends `special` to every motor; returns the buses that refused frames ("" if none).
+  std::string SendSpecialToAll(SpecialCommand special);
   MotorCommand ToMotor(int joint, const JointCommand& command) const;
   void ReportRt(RtProblem problem, int joint, int bus) noexcept;
 
