@@ -163,6 +163,7 @@ if mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144,ro,cache=loose host
 else
   echo "vcan-vm: mounting the host's tree failed"
 fi
+echo  # the marker starts a line even after output without a final newline
 echo "SUREFOOT-VM-EXIT=$status"
 sync
 poweroff -f
@@ -209,7 +210,7 @@ if [ "$qemu_status" -eq 124 ] || [ "$qemu_status" -eq 137 ]; then
   echo "vcan-vm: the VM did not finish within ${timeout_s} s" >&2
   exit 124
 fi
-code=$(tr -d '\r' < "$log" | sed -n "s/^$kMarker=\([0-9]*\)$/\1/p" | tail -n 1)
+code=$(tr -d '\r' < "$log" | sed -n "s/.*$kMarker=\([0-9]*\)$/\1/p" | tail -n 1)
 if [ -z "$code" ]; then
   echo "vcan-vm: the VM ended without reporting the job's status (qemu exit $qemu_status)" >&2
   exit 125
