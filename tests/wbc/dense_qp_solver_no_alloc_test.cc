@@ -1,6 +1,6 @@
-// Proves that DenseQpSolver::Solve allocates nothing. This executable compiles the solver's source
-// itself with EIGEN_RUNTIME_NO_MALLOC and assertions on (see CMakeLists.txt), so that any Eigen heap
-// allocation inside Solve aborts; a counting operator new catches every other allocation.
+// Proves that DenseQpSolver::Solve allocates nothing. This executable compiles the solver's
+// source itself with EIGEN_RUNTIME_NO_MALLOC and assertions on (see CMakeLists.txt), so that any
+// Eigen heap allocation inside Solve aborts; a counting operator new catches every other one.
 
 #include <atomic>
 #include <cstdlib>

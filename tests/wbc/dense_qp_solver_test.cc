@@ -250,8 +250,8 @@ TEST(DenseQpSolverTest, DuplicatedActiveInequalitiesGiveTheSameSolution) {
 }
 
 TEST(DenseQpSolverTest, DegenerateVertexOnMorePlanesThanVariables) {
-  // min 1/2 |x - (-1, -3)|^2  s.t.  x0 >= 0, x1 >= 0, x0 + x1 >= 0, x0 - x1 >= 0: the optimum (0, 0)
-  // lies on all four planes, of which at most two can be in the active set.
+  // min 1/2 |x - (-1, -3)|^2  s.t.  x0 >= 0, x1 >= 0, x0 + x1 >= 0, x0 - x1 >= 0: the optimum
+  // (0, 0) lies on all four planes, of which at most two can be in the active set.
   QpProblem p;
   p.H = Eigen::MatrixXd::Identity(2, 2);
   p.g = (Eigen::VectorXd(2) << 1.0, 3.0).finished();
@@ -272,7 +272,8 @@ TEST(DenseQpSolverTest, BoxBoundsActiveAtTheSolutionClampTheUnconstrainedMinimum
   // With diagonal H the solution of lb <= x <= ub is the clamped unconstrained minimum.
   std::mt19937 rng(29);
   constexpr int kN = 12;
-  const Eigen::VectorXd h = Eigen::VectorXd::Constant(kN, 1.0) + testing::RandomNormal(kN, 1, rng).cwiseAbs();
+  const Eigen::VectorXd h =
+      Eigen::VectorXd::Constant(kN, 1.0) + testing::RandomNormal(kN, 1, rng).cwiseAbs();
   QpProblem p;
   p.H = h.asDiagonal();
   p.g = 3.0 * testing::RandomNormal(kN, 1, rng);
@@ -286,7 +287,8 @@ TEST(DenseQpSolverTest, BoxBoundsActiveAtTheSolutionClampTheUnconstrainedMinimum
   p.b_in << lb, -ub;
   const Eigen::VectorXd unconstrained = -p.g.cwiseQuotient(h);
   const Eigen::VectorXd expected = unconstrained.cwiseMax(lb).cwiseMin(ub);
-  const auto clamped = (unconstrained.array() < lb.array() || unconstrained.array() > ub.array()).count();
+  const auto clamped =
+      (unconstrained.array() < lb.array() || unconstrained.array() > ub.array()).count();
   ASSERT_GE(clamped, 3);  // the seed gives a problem with several active bounds
   DenseQpSolver solver(kN, 0, 2 * kN);
   ASSERT_EQ(SolveProblem(solver, p), QpStatus::kOk);

@@ -1,6 +1,6 @@
 #pragma once
-// Seeded random QPs for the solver tests: generic feasible problems and the WBC's force-distribution
-// shape, plus the KKT residuals of a claimed solution.
+// Seeded random QPs for the solver tests (and bench/bench_qp): generic feasible problems and the
+// WBC's force-distribution shape, plus the KKT residuals of a claimed solution.
 
 #include <algorithm>
 #include <cmath>
@@ -76,7 +76,8 @@ inline QpProblem MakeForceDistributionQp(int legs, bool wrench_equality, std::mt
   for (int leg = 0; leg < legs; ++leg) {
     const Eigen::Vector3d p_CF(0.24 * x_sign[leg] + 0.05 * unit(rng),
                                0.13 * y_sign[leg] + 0.05 * unit(rng), -0.40 + 0.05 * unit(rng));
-    const Eigen::Vector3d normal = Eigen::Vector3d(0.3 * unit(rng), 0.3 * unit(rng), 1.0).normalized();
+    const Eigen::Vector3d normal =
+        Eigen::Vector3d(0.3 * unit(rng), 0.3 * unit(rng), 1.0).normalized();
     const Eigen::Vector3d t1 = normal.cross(Eigen::Vector3d::UnitY()).normalized();
     const Eigen::Vector3d t2 = normal.cross(t1);
     G.block(0, 3 * leg, 3, 3).setIdentity();

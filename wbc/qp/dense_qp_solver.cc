@@ -128,7 +128,9 @@ QpStatus DenseQpSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& H,
   // Copy first: the guess may be this solver's own active_set().
   for (Index k = 0; k < num_guess; ++k) {
     const int i = initial_active_set[static_cast<std::size_t>(k)];
-    if (i < 0 || i >= A_in.rows()) AbortOnCapacity("an initial_active_set index", i, A_in.rows() - 1);
+    if (i < 0 || i >= A_in.rows()) {
+      AbortOnCapacity("an initial_active_set index", i, A_in.rows() - 1);
+    }
     guess_[k] = i;
   }
   n_ = n;

@@ -7,9 +7,10 @@
 ///                 A_in x >= b_in,
 ///
 /// by the dual active-set method of Goldfarb and Idnani (Math. Programming 27, 1983), with the
-/// factorisation updates of quadprog (Turlach) / eiquadprog (Di Gaspero). It exists because Debian 12
-/// packages none of qpOASES, OSQP, ProxQP or eiquadprog. It is meant for the WBC's force-distribution
-/// QP (up to 12 variables, 6 equalities, about 24 inequalities) and other problems of that size.
+/// factorisation updates of quadprog (Turlach) / eiquadprog (Di Gaspero). It exists because
+/// Debian 12 packages none of qpOASES, OSQP, ProxQP or eiquadprog. It is meant for the WBC's
+/// force-distribution QP (up to 12 variables, 6 equalities, about 24 inequalities) and other
+/// problems of that size.
 ///
 /// The method starts from the unconstrained minimum -H^-1 g and adds violated constraints one at a
 /// time, keeping the current point optimal on the active set with non-negative multipliers, so it
@@ -31,7 +32,7 @@ namespace surefoot::wbc {
 /// Outcome of DenseQpSolver::Solve.
 enum class QpStatus : std::uint8_t {
   kOk = 0,              ///< optimal: x, multipliers and active set are valid
-  kInfeasible,          ///< the constraints admit no point (inconsistent equalities or inequalities)
+  kInfeasible,          ///< no point satisfies the constraints
   kMaxIterations,       ///< QpSettings::max_iterations active-set changes were not enough
   kNotPositiveDefinite, ///< H is not (numerically) positive definite
   kNonFiniteInput,      ///< a NaN or infinity in H, g, A_eq, b_eq, A_in or b_in
@@ -43,8 +44,8 @@ std::string_view ToString(QpStatus status);
 
 /// Solver parameters: a value.
 struct QpSettings {
-  /// Upper bound on active-set changes (constraints added or dropped) per Solve, > 0. The dual method
-  /// needs at most a few per active constraint; the bound keeps a real-time caller's worst case.
+  /// Upper bound on active-set changes (constraints added or dropped) per Solve, > 0. The dual
+  /// method needs a few per active constraint; the bound caps a real-time caller's worst case.
   int max_iterations = 200;
   /// A constraint counts as satisfied when its residual is at least
   /// -feasibility_tolerance * (1 + |b_i| + |a_i| |x|) (a_i the row, |.| Euclidean norms); > 0.
@@ -70,9 +71,9 @@ class DenseQpSolver {
   /// Sizes: H n x n symmetric (only its lower triangle is read), g n, A_eq m_eq x n, b_eq m_eq,
   /// A_in m_in x n, b_in m_in, with 0 < n, m_eq, m_in within the capacity. Sizes that disagree with
   /// each other or exceed the capacity are a programmer error: the process aborts with a message.
-  /// Pass column-major matrices (fixed-size or dynamic, or blocks of them); anything else would make
-  /// Eigen::Ref copy it, which allocates. Linearly dependent but consistent equalities are accepted
-  /// (the redundant ones get multiplier 0). Real-time safe.
+  /// Pass column-major matrices (fixed-size or dynamic, or blocks of them); anything else would
+  /// make Eigen::Ref copy it, which allocates. Linearly dependent but consistent equalities are
+  /// accepted (the redundant ones get multiplier 0). Real-time safe.
   QpStatus Solve(const Eigen::Ref<const Eigen::MatrixXd>& H,
                  const Eigen::Ref<const Eigen::VectorXd>& g,
                  const Eigen::Ref<const Eigen::MatrixXd>& A_eq,
