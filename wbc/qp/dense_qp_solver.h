@@ -68,8 +68,8 @@ class DenseQpSolver {
 
   /// Solves the QP from scratch (a cold start).
   ///
-  /// Sizes: H n x n symmetric (only its lower triangle is read), g n, A_eq m_eq x n, b_eq m_eq,
-  /// A_in m_in x n, b_in m_in, with 0 < n, m_eq, m_in within the capacity. Sizes that disagree with
+  /// Sizes: H n x n symmetric (only its lower triangle is used), g n, A_eq m_eq x n, b_eq m_eq,
+  /// A_in m_in x n, b_in m_in; n > 0 and n, m_eq, m_in within the capacity. Sizes that disagree with
   /// each other or exceed the capacity are a programmer error: the process aborts with a message.
   /// Pass column-major matrices (fixed-size or dynamic, or blocks of them); anything else would
   /// make Eigen::Ref copy it, which allocates. Linearly dependent but consistent equalities are
@@ -81,8 +81,8 @@ class DenseQpSolver {
                  const Eigen::Ref<const Eigen::MatrixXd>& A_in,
                  const Eigen::Ref<const Eigen::VectorXd>& b_in);
 
-  /// As above, warm-started from a guess of the active inequalities (indices into A_in rows, e.g. a
-  /// copy of the previous solve's active_set()). Each guessed constraint is first imposed as an
+  /// As above, warm-started from a guess of at most m_in active inequalities (indices of A_in rows),
+  /// e.g. this solver's own active_set() from the previous cycle. Each guess is first imposed as an
   /// equality; ones that are linearly dependent or repeated are skipped, and ones whose multiplier
   /// comes out negative are dropped before the dual iteration continues, so a wrong guess costs
   /// iterations but never the answer. An index outside [0, m_in) is a programmer error (abort).
