@@ -1,0 +1,22 @@
+# Tests of sim/. This file is owned by the world branch (simworld); the block below is the terrain
+# branch's part.
+
+# ---- terrain, scenarios, elevation map (branch simterrain) ----
+surefoot_add_gtest(sim_terrain_test
+  SOURCES terrain_planks_test.cc terrain_foam_test.cc terrain_rocks_test.cc terrain_seed_test.cc
+          terrain_steps_test.cc
+  DEPS surefoot::sim
+  LABELS sim)
+surefoot_add_gtest(sim_scenario_test
+  SOURCES scenario_loader_test.cc
+  DEPS surefoot::sim
+  LABELS sim)
+surefoot_add_gtest(sim_elevation_map_test
+  SOURCES elevation_map_test.cc
+  DEPS surefoot::sim
+  LABELS sim)
+surefoot_add_gtest(sim_terrain_alloc_test
+  SOURCES terrain_alloc_test.cc
+  DEPS surefoot::sim
+  LABELS sim)
+# ---- end simterrain ----
