@@ -9,3 +9,8 @@ endif()
 if(TARGET surefoot_hal_can)
   surefoot_add_benchmark(bench_can SOURCES bench_can.cc DEPS surefoot::hal_can)
 endif()
+
+if(TARGET surefoot_wbc)
+  # DenseQpSolver on the WBC's force-distribution QP (median and p99 per solve).
+  surefoot_add_benchmark(bench_qp SOURCES bench_qp.cc DEPS surefoot::wbc)
+endif()
