@@ -23,4 +23,9 @@ endif()
 # ---- dds: command-to-hand-off latency, command round trip, telemetry rate sustained ----
 if(TARGET surefoot_dds_bridge)
   surefoot_add_benchmark(bench_dds SOURCES bench_dds.cc DEPS surefoot::dds_bridge)
+  # Command to the rt thread: the bridge on the daemon's rt loop (tests/dds/rt_wiring.h).
+  if(TARGET surefoot_daemon_testing)
+    target_link_libraries(bench_dds PRIVATE surefoot_daemon_testing)
+    target_compile_definitions(bench_dds PRIVATE SUREFOOT_BENCH_RT_WIRING=1)
+  endif()
 endif()

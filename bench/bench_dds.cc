@@ -4,7 +4,11 @@
 //                        TripleBuffer (what the rt side can see next);
 //   BM_CommandRoundTrip  operator's dds_write -> the reply taken by the operator;
 //   BM_TelemetryRate     telemetry at a configured rate for 2 s: published and received per
-//                        second, and the fraction lost (best effort).
+//                        second, and the fraction lost (best effort);
+//   BM_CommandToRtThread operator's stand -> the rt loop took it (DaemonState::applied_intent),
+//                        through the supervisor thread at 50 Hz (and 250 Hz), on the daemon's
+//                        real RtScheduler over FakeHardware (tests/dds/rt_wiring.h);
+//   BM_EStopToRtThread   operator's e-stop -> latched by the rt loop (RequestEStop path).
 // Latencies: p50/p99/max counters in microseconds over all iterations.
 //   build/release/bench/bench_dds --benchmark_counters_tabular=true
 
@@ -15,11 +19,16 @@
 #include <chrono>
 #include <cstdlib>
 #include <memory>
+#include <optional>
+#include <random>
 #include <thread>
 #include <vector>
 
 #include "daemon/dds_bridge.h"
 #include "idl/dds_topics.h"
+#if SUREFOOT_BENCH_RT_WIRING
+#include "tests/dds/rt_wiring.h"
+#endif
 
 namespace {
 
@@ -35,13 +44,15 @@ std::string ExternalDomain(const std::string& base) {
   return base + ",<Domain Id=\"any\"><Discovery><ExternalDomainId>0</ExternalDomainId></Discovery></Domain>";
 }
 
-// A bridge in its own domain with a standing robot, and an operator in another.
+// A bridge in its own domain with a standing robot (or the given hooks), and an operator in
+// another.
 struct Setup {
-  Setup(double telemetry_rate_hz, const std::string& robot_name)
+  Setup(double telemetry_rate_hz, const std::string& robot_name,
+        std::optional<daemon::BridgeHooks> hooks = std::nullopt)
       : config(MakeConfig(telemetry_rate_hz, robot_name)),
         daemon_domain(11, ExternalDomain(std::getenv("CYCLONEDDS_URI"))),
         operator_domain(12, ExternalDomain(std::getenv("CYCLONEDDS_URI"))),
-        bridge(Config(), Hooks()),
+        bridge(Config(), hooks ? *hooks : Hooks()),
         participant(operator_domain.id()),
         command_topic(participant),
         reply_topic(participant),
@@ -70,16 +81,17 @@ struct Setup {
     return hooks;
   }
 
-  surefoot_Command Stand() {
+  surefoot_Command Make(surefoot_CommandKind kind) {
     surefoot_Command command{};
     command.session = 42;
     command.sequence_number = ++sequence;
     command.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                            std::chrono::system_clock::now().time_since_epoch())
                            .count();
-    command.kind = surefoot_CMD_STAND;
+    command.kind = kind;
     return command;
   }
+  surefoot_Command Stand() { return Make(surefoot_CMD_STAND); }
 
   daemon::BridgeConfig config;
   dds::Domain daemon_domain;
@@ -186,6 +198,84 @@ void BM_TelemetryRate(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_TelemetryRate)->Arg(50)->Arg(250)->Arg(1000)->Iterations(1)->Unit(benchmark::kSecond);
+
+#if SUREFOOT_BENCH_RT_WIRING
+// Sleeps a random part of `period` (seeded): a command then meets the loops at every phase, not
+// at the one the previous iteration's end locked it to.
+void SleepRandomPhase(std::mt19937& random, std::chrono::nanoseconds period) {
+  std::uniform_int_distribution<std::int64_t> phase(0, period.count());
+  std::this_thread::sleep_for(std::chrono::nanoseconds(phase(random)));
+}
+
+template <typename Predicate>
+bool SpinUntil(Predicate done, std::chrono::nanoseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (!done()) {
+    if (Clock::now() >= deadline) return false;
+    std::this_thread::yield();
+  }
+  return true;
+}
+
+void BM_CommandToRtThread(benchmark::State& state) {
+  daemon::testing::RtRig rig(std::chrono::microseconds(1'000'000 / state.range(0)));  // supervisor period
+  Setup setup(10.0, "bench-rt-" + std::to_string(state.range(0)), rig.Hooks());
+  if (!setup.commands.WaitForReaders(1, seconds(10))) {
+    state.SkipWithError("the bridge's command reader did not match");
+    return;
+  }
+  std::vector<double> us;
+  std::mt19937 random(1);
+  const auto supervisor_period = std::chrono::microseconds(1'000'000 / state.range(0));
+  for (auto _ : state) {
+    SleepRandomPhase(random, supervisor_period);
+    const std::uint64_t before = rig.State().applied_intent;
+    const auto start = Clock::now();
+    setup.commands.Write(setup.Stand());
+    if (!SpinUntil([&] { return rig.State().applied_intent > before; }, seconds(2))) {
+      state.SkipWithError("the rt loop did not take the command");
+      return;
+    }
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    state.SetIterationTime(elapsed);
+    us.push_back(elapsed * 1e6);
+  }
+  ReportLatencies(state, us);
+}
+BENCHMARK(BM_CommandToRtThread)->Arg(50)->Arg(250)->UseManualTime()->Iterations(300)->Unit(benchmark::kMicrosecond);
+
+void BM_EStopToRtThread(benchmark::State& state) {
+  daemon::testing::RtRig rig;
+  Setup setup(100.0, "bench-estop", rig.Hooks());
+  if (!setup.commands.WaitForReaders(1, seconds(10))) {
+    state.SkipWithError("the bridge's command reader did not match");
+    return;
+  }
+  std::vector<double> us;
+  std::mt19937 random(2);
+  for (auto _ : state) {
+    SleepRandomPhase(random, milliseconds(4));  // the rt period
+    const auto start = Clock::now();
+    setup.commands.Write(setup.Make(surefoot_CMD_ESTOP));
+    if (!SpinUntil([&] { return rig.State().safety.damping; }, seconds(2))) {
+      state.SkipWithError("the rt loop did not latch the e-stop");
+      return;
+    }
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    state.SetIterationTime(elapsed);
+    us.push_back(elapsed * 1e6);
+    // Untimed: reset once the bridge sees the fault (at its 100 Hz telemetry tick).
+    std::this_thread::sleep_for(milliseconds(30));
+    setup.commands.Write(setup.Make(surefoot_CMD_RESET));
+    if (!SpinUntil([&] { return !rig.State().safety.damping; }, seconds(2))) {
+      state.SkipWithError("the reset did not clear the e-stop");
+      return;
+    }
+  }
+  ReportLatencies(state, us);
+}
+BENCHMARK(BM_EStopToRtThread)->UseManualTime()->Iterations(200)->Unit(benchmark::kMicrosecond);
+#endif
 
 }  // namespace
 

@@ -40,3 +40,10 @@ surefoot_add_gtest(surefootctl_test
   LABELS dds)
 target_compile_definitions(surefootctl_test PRIVATE SUREFOOTCTL="$<TARGET_FILE:surefootctl>")
 add_dependencies(surefootctl_test surefootctl)
+# The bridge on the daemon's real rt side (needs the daemon's tests' FakeHardware).
+if(TARGET surefoot_daemon_testing)
+  surefoot_add_gtest(dds_rt_wiring_test
+    SOURCES dds_rt_wiring_test.cc
+    DEPS surefoot::dds_bridge surefoot_daemon_testing
+    LABELS dds)
+endif()

@@ -1,0 +1,132 @@
+#pragma once
+// The DDS bridge wired to the daemon's real rt side (RtScheduler, RtCycle, on the daemon tests'
+// FakeHardware), as surefootd is to wire it: a supervisor component that turns the bridge's
+// validated commands into the rt loop's OperatorIntent, the e-stop straight to
+// RtScheduler::RequestEStop, and the robot snapshot from the rt loop's DaemonState. Walking
+// needs the probing state machine, which the daemon does not have yet: walk, stop and
+// return-safe are taken (their id is applied) but move nothing.
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+
+#include "daemon/dds_bridge.h"
+#include "daemon/rt_cycle.h"
+#include "daemon/rt_scheduler.h"
+#include "daemon/safety_supervisor.h"
+#include "tests/daemon/fake_hardware.h"
+
+namespace surefoot::daemon::testing {
+
+class BridgeSupervisor final : public SupervisorComponent {
+ public:
+  explicit BridgeSupervisor(TripleBuffer<ValidatedCommand>* commands) : commands_(commands) {}
+
+  void Step(const DaemonState& /*state*/, OperatorIntent* intent) override {
+    if (!commands_->Fetch()) return;
+    const ValidatedCommand& command = commands_->latest();
+    auto issue = [intent](Request request) {
+      ++intent->sequence;
+      intent->request = request;
+    };
+    switch (command.kind) {
+      case CommandKind::kStand: issue(Request::kStand); break;
+      case CommandKind::kDamp: issue(Request::kSitDown); break;
+      case CommandKind::kReset: ++intent->resets; break;
+      case CommandKind::kEStop:  // already latched through RequestEStop
+      case CommandKind::kWalk:
+      case CommandKind::kStop:
+      case CommandKind::kReturnSafe: break;
+    }
+    applied_.store(command.id);
+  }
+
+  std::uint64_t applied() const { return applied_.load(); }
+
+ private:
+  TripleBuffer<ValidatedCommand>* commands_;
+  std::atomic<std::uint64_t> applied_{0};
+};
+
+inline OperatorMode ModeOf(const DaemonState& state) {
+  if (state.safety.damping) return OperatorMode::kFault;
+  switch (state.mode) {
+    case ControlMode::kDamping: return OperatorMode::kDamped;
+    case ControlMode::kStandingUp: return OperatorMode::kStandingUp;
+    case ControlMode::kStanding: return OperatorMode::kStanding;
+    case ControlMode::kSittingDown: return OperatorMode::kSittingDown;
+  }
+  return OperatorMode::kFault;
+}
+
+inline void FillSnapshot(const DaemonState& state, std::uint64_t applied, RobotSnapshot* out) {
+  out->time = state.time;
+  out->cycle = state.cycle;
+  out->mode = ModeOf(state);
+  for (std::size_t j = 0; j < out->q.size(); ++j) {
+    out->q[j] = state.measured.joints[j].position;
+    out->qd[j] = state.measured.joints[j].velocity;
+    out->tau[j] = state.measured.joints[j].torque;
+  }
+  out->quat_WB = state.measured.imu.quaternion_WB;
+  out->wbc.period = state.timing.period;
+  out->wbc.cycles = state.timing.cycles;
+  out->wbc.deadline_misses = state.timing.deadline_misses;
+  out->wbc.cycle_time_p50 = state.timing.cycle_time.p50;
+  out->wbc.cycle_time_p99 = state.timing.cycle_time.p99;
+  out->wbc.cycle_time_max = state.timing.cycle_time.max;
+  out->faults = state.safety.faults;
+  out->fault_text = state.safety.faults == 0 ? "" : DescribeFaults(state.safety.faults);
+  out->applied_command_id = applied;
+}
+
+// The rt side running on FakeHardware, with the hooks the bridge takes.
+class RtRig {
+ public:
+  explicit RtRig(std::chrono::nanoseconds supervisor_period = std::chrono::milliseconds(20))
+      : hardware_(LyingPose()),
+        cycle_(TestRobotConfig(), TestControllerConfig(), TestDaemonConfig()),
+        supervisor_(&commands_) {
+    hardware_.Init();
+    hardware_.Configure();
+    hardware_.Activate();
+    const SchedulerPeriods periods{std::chrono::milliseconds(4), std::chrono::milliseconds(10),
+                                   supervisor_period};
+    scheduler_ = std::make_unique<RtScheduler>(hardware_, cycle_, TestDaemonConfig(), periods,
+                                               nullptr, &supervisor_, nullptr);
+    scheduler_->Start();
+  }
+  RtRig(const RtRig&) = delete;
+  RtRig& operator=(const RtRig&) = delete;
+  ~RtRig() {
+    scheduler_->Stop();
+    hardware_.Deactivate();
+  }
+
+  BridgeHooks Hooks() {
+    BridgeHooks hooks;
+    hooks.read_snapshot = [this](RobotSnapshot* out) {
+      DaemonState state;
+      scheduler_->ReadState(&state);
+      FillSnapshot(state, supervisor_.applied(), out);
+    };
+    hooks.request_estop = [this] { scheduler_->RequestEStop(); };
+    hooks.commands = &commands_;
+    return hooks;
+  }
+
+  DaemonState State() const {
+    DaemonState state;
+    scheduler_->ReadState(&state);
+    return state;
+  }
+
+ private:
+  FakeHardware hardware_;
+  RtCycle cycle_;
+  TripleBuffer<ValidatedCommand> commands_;
+  BridgeSupervisor supervisor_;
+  std::unique_ptr<RtScheduler> scheduler_;
+};
+
+}  // namespace surefoot::daemon::testing
