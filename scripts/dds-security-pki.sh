@@ -31,7 +31,7 @@ while [ $# -gt 0 ]; do
         exit 2
       fi
       domain_min=${BASH_REMATCH[1]}; domain_max=${BASH_REMATCH[2]}; shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "$0: unknown option $1" >&2; usage ;;
     *) break ;;
   esac
