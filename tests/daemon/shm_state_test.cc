@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -45,6 +46,11 @@ TEST(ShmStateTest, ReaderInAnotherProcessNeverSeesATornState) {
   std::thread writing([&] {
     for (std::uint64_t counter = 1; !stop.load(std::memory_order_relaxed); ++counter) {
       writer.Write(testing::CounterState(counter));
+      // About a microsecond between writes: a flat-out writer starves seqlock readers, who
+      // retry each overlapping copy; writes still land in the middle of many copies.
+      const auto end = std::chrono::steady_clock::now() + std::chrono::microseconds(1);
+      while (std::chrono::steady_clock::now() < end) {
+      }
     }
   });
   int out[2];

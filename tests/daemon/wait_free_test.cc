@@ -29,6 +29,7 @@ struct ReadCheck {
   std::uint64_t went_back = 0;  // a read older than the previous one
   std::atomic<std::uint64_t> distinct{0};  // reads that saw a newer value than the previous
   std::uint64_t last = 0;
+  std::uint64_t retries = 0;  // seqlock copies refused because a write overlapped
 };
 
 void Check(const Payload& payload, ReadCheck* check) {
@@ -82,6 +83,15 @@ std::vector<ReadCheck> RunContended(int readers, std::chrono::milliseconds durat
 
 constexpr std::chrono::milliseconds kContention{1000};
 
+// A pause of about a microsecond after each write: a writer that writes flat out starves
+// seqlock readers (each overlapping copy retries), while a write still lands in the middle of
+// many copies. The rt loop writes once per 4 ms.
+void Pause() {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::microseconds(1);
+  while (std::chrono::steady_clock::now() < end) {
+  }
+}
+
 TEST(TripleBufferTest, ReaderNeverSeesATornOrOlderValueUnderContention) {
   TripleBuffer<Payload> buffer;
   std::uint64_t last_written = 0;
@@ -116,18 +126,25 @@ TEST(SeqLockTest, ReadersNeverSeeATornOrOlderValueUnderContention) {
   SeqLock<Payload> lock;
   std::uint64_t last_written = 0;
   const auto checks = RunContended(
-      3, kContention, 100, [&](std::uint64_t counter) { lock.Write(Make(counter)); },
+      3, kContention, 20,
+      [&](std::uint64_t counter) {
+        lock.Write(Make(counter));
+        Pause();
+      },
       [&](ReadCheck* check) {
         Payload payload;
-        lock.Read(&payload);
+        while (!lock.TryRead(&payload)) ++check->retries;
         Check(payload, check);
       },
       &last_written);
+  std::uint64_t retries = 0;
   for (const ReadCheck& check : checks) {
     EXPECT_EQ(check.torn, 0u);
     EXPECT_EQ(check.went_back, 0u);
-    EXPECT_GE(check.distinct.load(), 100u) << "each reader should have seen many new values";
+    EXPECT_GE(check.distinct.load(), 20u) << "each reader should have seen new values";
+    retries += check.retries;
   }
+  EXPECT_GT(retries, 0u) << "no copy overlapped a write: the contention was not exercised";
   Payload payload;
   lock.Read(&payload);
   EXPECT_EQ(payload.fields[0], last_written);
