@@ -82,6 +82,8 @@ class ShmStateReader {
 
   /// The latest complete state (retries while the writer overlaps; lock-free).
   void Read(DaemonState* out) const noexcept { segment_->state.Read(out); }
+  /// One attempt: false (and `*out` unspecified) if a write overlapped the copy.
+  bool TryRead(DaemonState* out) const noexcept { return segment_->state.TryRead(out); }
   /// States written so far.
   std::uint64_t writes() const noexcept { return segment_->state.writes(); }
   pid_t writer_pid() const noexcept { return static_cast<pid_t>(segment_->header.writer_pid); }

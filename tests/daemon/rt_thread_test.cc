@@ -50,6 +50,13 @@ TEST(RtThreadTest, PinnedThreadRunsOnItsCpu) {
   EXPECT_EQ(cpu.load(), 0);
 }
 
+// AddressSanitizer's runtime replaces mlockall with a no-op that succeeds.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kMlockallIsReal = false;
+#else
+constexpr bool kMlockallIsReal = true;
+#endif
+
 // In a child process without privilege (uid nobody, RLIMIT_RTPRIO and RLIMIT_MEMLOCK 0), asks
 // twice for SCHED_FIFO and mlockall; the child's stderr and exit code come back.
 TEST(RtThreadTest, RefusedSchedulingAndMemoryLockWarnOnceAndRunOn) {
@@ -80,7 +87,8 @@ TEST(RtThreadTest, RefusedSchedulingAndMemoryLockWarnOnceAndRunOn) {
   int status = 0;
   ASSERT_EQ(waitpid(child, &status, 0), child);
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 4) << "all four requests refused; stderr:\n" << output;
+  EXPECT_EQ(WEXITSTATUS(status), kMlockallIsReal ? 4 : 2)
+      << "every request refused; stderr:\n" << output;
   auto occurrences = [&](const std::string& text) {
     int count = 0;
     for (auto at = output.find(text); at != std::string::npos; at = output.find(text, at + 1)) {
@@ -90,7 +98,8 @@ TEST(RtThreadTest, RefusedSchedulingAndMemoryLockWarnOnceAndRunOn) {
   };
   EXPECT_EQ(occurrences("surefootd: warning: SCHED_FIFO refused (Operation not permitted)"), 1)
       << output;
-  EXPECT_EQ(occurrences("surefootd: warning: mlockall refused"), 1) << output;
+  EXPECT_EQ(occurrences("surefootd: warning: mlockall refused"), kMlockallIsReal ? 1 : 0)
+      << output;
 }
 
 TEST(NextDeadlineTest, CycleOnTimeGoesToTheNextPeriod) {
