@@ -81,6 +81,11 @@ void Daemon::Start() {
     throw;
   }
   running_ = true;
+  const ThreadSetup& rt = scheduler_->rt_setup();
+  std::fprintf(stderr, "surefootd: rt loop at %.0f Hz: SCHED_FIFO %d %s, cpu %d %s\n",
+               1e9 / static_cast<double>(periods_.rt.count()), config_.rt.priority,
+               std::string(ToString(rt.scheduling)).c_str(), config_.rt.cpu,
+               std::string(ToString(rt.affinity)).c_str());
   DaemonState state;
   scheduler_->ReadState(&state);
   NotifyReady(DescribeState(state));

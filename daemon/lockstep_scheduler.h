@@ -41,7 +41,6 @@ class LockStepScheduler {
   void RequestEStop() { ++estops_; }
 
   const DaemonState& state() const { return cycle_.state(); }
-  std::chrono::nanoseconds rt_period() const { return periods_.rt; }
 
  private:
   RtCycle& cycle_;

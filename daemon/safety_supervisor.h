@@ -34,7 +34,7 @@ enum class Fault : std::uint8_t {
   kTorqueLimit,        ///< a measured torque beyond torque_limit * torque_fault_factor
   kBadCommand,         ///< the controller's command held a non-finite value or a negative gain
 };
-inline constexpr int kNumFaults = 11;
+inline constexpr int kNumFaults = static_cast<int>(Fault::kBadCommand);
 
 constexpr std::uint32_t FaultBit(Fault fault) {
   return fault == Fault::kNone ? 0u : 1u << (static_cast<int>(fault) - 1);
