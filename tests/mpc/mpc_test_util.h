@@ -1,0 +1,48 @@
+#pragma once
+// Fixtures shared by the mpc tests: the Aliengo model from config/aliengo.urdf, its centroidal
+// model at the nominal stance, and an MpcConfig with tracking weights (controller.yaml's values
+// are the loader's business; these are the tests' own, stated here once).
+
+#include <string>
+
+#include "config/controller_config.h"
+#include "model/algorithms.h"
+#include "model/robot_model.h"
+#include "mpc/ocp/centroidal_model.h"
+
+namespace surefoot::mpc::testing {
+
+inline const model::RobotModel& Aliengo() {
+  static const model::RobotModel robot =
+      model::RobotModel::LoadFromFile(std::string(SUREFOOT_SOURCE_DIR) + "/config/aliengo.urdf");
+  return robot;
+}
+
+inline const CentroidalModel& AliengoCentroidal() {
+  static const CentroidalModel model(Aliengo(), model::NominalStanceJoints());
+  return model;
+}
+
+inline config::MpcConfig TestMpcConfig() {
+  config::MpcConfig mpc;
+  mpc.q_momentum = {15.0, 15.0, 30.0, 5.0, 10.0, 10.0};
+  mpc.q_base = {500.0, 500.0, 500.0, 100.0, 200.0, 200.0};
+  mpc.q_joint = 20.0;
+  mpc.r_force = 1e-3;
+  mpc.r_joint_velocity = 0.1;
+  mpc.w_foot_position = 500.0;
+  mpc.w_foot_velocity = 5.0;
+  return mpc;
+}
+
+/// Standing on flat ground at the nominal joints, base height so that the feet are at z = 0.
+inline StateVector NominalStandingState() {
+  const CentroidalModel& m = AliengoCentroidal();
+  const model::Vector12 q = model::NominalStanceJoints();
+  Vector3 p_BF;
+  Matrix3 J;
+  m.leg(0).Calc(q.segment<3>(0), &p_BF, &J);
+  return m.MakeState(Vector3(0.0, 0.0, -p_BF.z()), Vector3::Zero(), q);
+}
+
+}  // namespace surefoot::mpc::testing
