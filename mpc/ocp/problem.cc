@@ -61,8 +61,9 @@ Term* FindByName(const std::vector<std::unique_ptr<Term>>& terms, std::string_vi
   return nullptr;
 }
 
-// Regularisation of the friction cone's apex, N^2 (a 1 N tangential offset at zero force).
-constexpr double kFrictionConeRegularization = 1.0;
+// Regularisation of the friction cone's apex, N^2: OCS2's value, a 5 N tangential offset at zero
+// force, which also asks stance feet for about 10 N of normal force.
+constexpr double kFrictionConeRegularization = 25.0;
 
 }  // namespace
 

@@ -76,7 +76,7 @@ struct OptimalControlProblem {
 /// or the support polygon margin is negative.
 OptimalControlProblem MakeLocomotionProblem(const CentroidalModel& model,
                                             const config::MpcConfig& mpc,
-                                            double final_cost_duration_s = 0.1);
+                                            double final_cost_duration_s = 1.0);
 
 // ---- evaluation at one node, shared by the solvers (allocation-free) ---------------------------
 

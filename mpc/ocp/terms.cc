@@ -220,6 +220,28 @@ void FrictionConeConstraint::Calc(const NodeContext& node, bool jacobians,
   out->rows = r;
 }
 
+void FrictionConeConstraint::AddBarrierApproximation(const NodeContext& node,
+                                                     const RelaxedBarrier& barrier, double scale,
+                                                     ConstraintValues* scratch,
+                                                     CostApproximation* approx) const {
+  ConstraintTerm::AddBarrierApproximation(node, barrier, scale, scratch, approx);
+  int r = 0;
+  for (int leg = 0; leg < kNumFeet; ++leg) {
+    const auto l = static_cast<std::size_t>(leg);
+    if (!node.params.contact[l]) continue;
+    const Vector3& n = node.params.normal_W[l];
+    const Vector3 f = node.u.segment<3>(idx::Force(leg));
+    const Vector3 f_t = f - n.dot(f) * n;
+    const double root = std::sqrt(f_t.squaredNorm() + eps_);
+    // d2h/df2 = -(P / root - f_t f_t' / root^3), P = I - n n'.
+    const Matrix3 P = Matrix3::Identity() - n * n.transpose();
+    const Matrix3 d2h = -(P / root - f_t * f_t.transpose() / (root * root * root));
+    const int c = idx::Force(leg);
+    approx->dfduu.block<3, 3>(c, c) += scale * barrier.Derivative(scratch->value(r)) * d2h;
+    ++r;
+  }
+}
+
 ContactForceLimitConstraint::ContactForceLimitConstraint(std::string name, double max_normal_force)
     : ConstraintTerm(std::move(name)), f_max_(max_normal_force) {}
 

@@ -103,6 +103,9 @@ class SwingNormalVelocityConstraint final : public ConstraintTerm {
 
 /// The smooth friction cone of stance feet (OCS2's form): mu_c f_n - sqrt(|f_t|^2 + eps) >= 0
 /// with f_n = n.f and f_t = f - f_n n about the surface normal n. One row per stance foot.
+/// Its barrier Hessian keeps the cone's own curvature B'(h) d2h/df2 (positive semidefinite, as
+/// h is concave and B' < 0, and OCS2 keeps it too): without it the tangential forces have almost
+/// no curvature near the cone's axis and the SQP steps oscillate.
 class FrictionConeConstraint final : public ConstraintTerm {
  public:
   /// friction_coefficient > 0; regularization eps > 0 (N^2) smooths the apex.
@@ -111,6 +114,8 @@ class FrictionConeConstraint final : public ConstraintTerm {
   int CalcNumRows(const NodeParams& params) const override;
   void Calc(const NodeContext& node, bool jacobians, ConstraintValues* out) const override;
   bool depends_on_state() const override { return false; }
+  void AddBarrierApproximation(const NodeContext& node, const RelaxedBarrier& barrier, double scale,
+                               ConstraintValues* scratch, CostApproximation* approx) const override;
 
  private:
   double mu_c_;

@@ -25,8 +25,9 @@ inline const CentroidalModel& AliengoCentroidal() {
 
 inline config::MpcConfig TestMpcConfig() {
   config::MpcConfig mpc;
-  mpc.q_momentum = {15.0, 15.0, 30.0, 5.0, 10.0, 10.0};
-  mpc.q_base = {500.0, 500.0, 500.0, 100.0, 200.0, 200.0};
+  // Of the size OCS2's legged_robot example uses for ANYmal.
+  mpc.q_momentum = {15.0, 15.0, 100.0, 10.0, 30.0, 30.0};
+  mpc.q_base = {1000.0, 1000.0, 1500.0, 100.0, 300.0, 300.0};
   mpc.q_joint = 20.0;
   mpc.r_force = 1e-3;
   mpc.r_joint_velocity = 0.1;
