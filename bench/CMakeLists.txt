@@ -9,3 +9,8 @@ endif()
 if(TARGET surefoot_hal_can)
   surefoot_add_benchmark(bench_can SOURCES bench_can.cc DEPS surefoot::hal_can)
 endif()
+
+# mpc: one real-time SQP iteration of the 67-stage crawl MPC (median, p99).
+if(TARGET surefoot_mpc_sqp)
+  surefoot_add_benchmark(bench_mpc SOURCES bench_mpc.cc DEPS surefoot::mpc_sqp)
+endif()
