@@ -76,8 +76,8 @@ struct Plan {
   ProbingSpec probing;
 
   /// Samples the references at time t: contact flags, base pose by linear interpolation, feet on
-  /// their swing splines or footholds, joints by the model's IK (the last good solution is kept
-  /// where IK reports out-of-reach), joint velocities from the feet's velocities, forces sharing
+  /// their swing splines or footholds, joints by the model's IK (its closest reachable pose where
+  /// a target is out of reach), joint velocities from the feet's velocities, forces sharing
   /// the weight equally among the stance feet, zero momentum. Allocation-free.
   void Sample(const CentroidalModel& model, double t, NodeParams* params) const;
 };
