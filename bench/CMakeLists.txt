@@ -15,15 +15,20 @@ if(TARGET surefoot_wbc)
   surefoot_add_benchmark(bench_qp SOURCES bench_qp.cc DEPS surefoot::wbc)
 endif()
 
-# ---- daemon: the loop-jitter probe (period error at 250 Hz, with and without a CPU hog) ----
+# daemon: the loop-jitter probe (period error at 250 Hz, with and without a CPU hog).
 if(TARGET surefoot_daemon)
   surefoot_add_benchmark(bench_jitter SOURCES bench_jitter.cc DEPS surefoot::daemon)
 endif()
 
-# ---- dds: command-to-hand-off latency, command round trip, telemetry rate sustained ----
+# mpc: one real-time SQP iteration of the 67-stage crawl MPC (median, p99).
+if(TARGET surefoot_mpc_sqp)
+  surefoot_add_benchmark(bench_mpc SOURCES bench_mpc.cc DEPS surefoot::mpc_sqp)
+endif()
+
+# dds: command to hand-off, command round trip, telemetry rate sustained; with the daemon's
+# tests' FakeHardware also command and e-stop to the rt thread (tests/dds/rt_wiring.h).
 if(TARGET surefoot_dds_bridge)
   surefoot_add_benchmark(bench_dds SOURCES bench_dds.cc DEPS surefoot::dds_bridge)
-  # Command to the rt thread: the bridge on the daemon's rt loop (tests/dds/rt_wiring.h).
   if(TARGET surefoot_daemon_testing)
     target_link_libraries(bench_dds PRIVATE surefoot_daemon_testing)
     target_compile_definitions(bench_dds PRIVATE SUREFOOT_BENCH_RT_WIRING=1)
