@@ -9,8 +9,8 @@
 namespace surefoot::client {
 namespace {
 
-const std::set<std::string_view> kCommands = {"stand", "damp",  "walk",  "stop",  "return-safe",
-                                              "estop", "reset", "status", "watch"};
+const std::set<std::string_view> kCommands = {"stand", "damp",  "walk",   "stop",  "return-safe",
+                                              "estop", "reset", "status", "watch", "top"};
 
 double ParseNumber(std::string_view option, std::string_view text) {
   double value = 0.0;
@@ -76,6 +76,11 @@ Commands (each gets surefootd's reply: accepted, or refused and why):
   watch          print telemetry, events and probe reports until Ctrl-C
       --rate HZ      telemetry lines per second, default 2
       --count N      exit after N telemetry lines
+  top            the rt loop's full state from surefootd's shared-memory segment (same
+                 machine, no DDS), redrawn until Ctrl-C
+      --segment NAME the segment, default /surefoot-state (surefootd --state-segment)
+      --rate HZ      frames per second, default 5
+      --count N      exit after N frames
 
 Options:
   --robot NAME   the robot (its DDS partition); default $SUREFOOT_ROBOT, else aliengo
@@ -89,7 +94,7 @@ Exit codes:
   0  accepted (walk: ended by this client's stop, or at its target; status, watch: done)
   1  refused by surefootd (the reason is printed)
   2  usage error
-  3  timeout: no surefootd answered for the robot within --timeout
+  3  timeout: no surefootd answered for the robot within --timeout (top: no segment)
   4  DDS error: configuration, security files or permissions (see the message)
   5  the walk ended without this client: a fault, an e-stop, or another operator
 
@@ -142,6 +147,9 @@ Options ParseArguments(int argc, const char* const* argv) {
       options.use_map = false;
     } else if (arg == "--rate") {
       options.rate_hz = ParsePositive(arg, value(), 1000.0);
+      options.rate_given = true;
+    } else if (arg == "--segment") {
+      options.segment = value();
     } else if (arg == "--count") {
       options.count = ParseInteger(arg, value(), 0, 1'000'000'000);
     } else if (arg.starts_with("-")) {
@@ -156,6 +164,7 @@ Options ParseArguments(int argc, const char* const* argv) {
   if (options.help) return options;
   if (options.command.empty()) throw UsageError("no command given");
   if (have_dir && options.has_target) throw UsageError("--dir and --target exclude each other");
+  if (options.command == "top" && !options.rate_given) options.rate_hz = 5.0;
   return options;
 }
 

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "client/json_line.h"
+#include "client/top.h"
 #include "idl/dds_topics.h"
 
 namespace surefoot::client {
@@ -556,6 +557,7 @@ class Runner {
 
 int Run(const Options& options, std::ostream& out, std::ostream& err,
         const std::atomic<bool>& interrupted) {
+  if (options.command == "top") return RunTop(options, out, err, interrupted);
   try {
     dds::ValidateRobotName(options.robot);
   } catch (const std::invalid_argument& error) {

@@ -30,7 +30,7 @@ class UsageError : public std::invalid_argument {
 
 /// What the command line asks for: a value.
 struct Options {
-  std::string command;            ///< stand, damp, walk, stop, return-safe, estop, reset, status, watch
+  std::string command;            ///< stand, damp, walk, stop, return-safe, estop, reset, status, watch, top
   std::string robot = "aliengo";  ///< --robot (or SUREFOOT_ROBOT)
   double timeout_s = 3.0;         ///< --timeout, > 0
   bool json = false;              ///< --json
@@ -44,9 +44,11 @@ struct Options {
   std::array<double, 2> target{0.0, 0.0};     ///< --target X,Y (m in W)
   double speed = 0.025;           ///< --speed, m/s
   double yaw_rate = 0.0;          ///< --yaw-rate, rad/s
-  // watch
-  double rate_hz = 2.0;           ///< --rate, telemetry lines per second, (0, 1000]
-  int count = 0;                  ///< --count, telemetry lines before exiting (0: until Ctrl-C)
+  // watch, top
+  double rate_hz = 2.0;           ///< --rate, lines (frames) per second, (0, 1000]; top: 5 by default
+  bool rate_given = false;
+  int count = 0;                  ///< --count, lines (frames) before exiting (0: until Ctrl-C)
+  std::string segment = "/surefoot-state";  ///< top: --segment, the POSIX shm name
   bool help = false;
 };
 

@@ -36,7 +36,7 @@ target_compile_definitions(dds_security_test PRIVATE SUREFOOT_TEST_PKI="${SUREFO
 add_dependencies(dds_security_test dds_test_pki surefootctl)
 surefoot_add_gtest(surefootctl_test
   SOURCES surefootctl_test.cc
-  DEPS surefoot::dds_bridge
+  DEPS surefoot::dds_bridge surefoot::daemon
   LABELS dds)
 target_compile_definitions(surefootctl_test PRIVATE SUREFOOTCTL="$<TARGET_FILE:surefootctl>")
 add_dependencies(surefootctl_test surefootctl)

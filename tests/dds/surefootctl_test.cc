@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "daemon/dds_bridge.h"
+#include "daemon/shm_state.h"
 #include "tests/dds/child_process.h"
 #include "tests/dds/dds_test_env.h"
 #include "tests/dds/fake_robot.h"
@@ -92,6 +93,36 @@ TEST(SurefootctlTest, NoDaemonTimesOutInJson) {
   EXPECT_EQ(result.exit_code, 3);
   EXPECT_TRUE(Contains(result.out, "\"error\":\"timeout\"")) << result.out;
   EXPECT_TRUE(Contains(result.out, "\"robot\":\"" + robot + "\"")) << result.out;
+}
+
+TEST(SurefootctlTopTest, ReadsTheStateSegment) {
+  const std::string name = "/surefoot-test-top-" + std::to_string(getpid());
+  daemon::ShmStateWriter segment(name);
+  daemon::DaemonState state;
+  state.cycle = 777;
+  state.mode = daemon::ControlMode::kStanding;
+  state.safety.damping = true;
+  state.safety.reason = daemon::Fault::kEStop;
+  state.safety.faults = daemon::FaultBit(daemon::Fault::kEStop);
+  state.measured.joints[4].position = 0.625;
+  segment.Write(state);
+  const ChildResult json = RunProgram({kSurefootctl, "top", "--segment", name, "--count", "1", "--json"});
+  EXPECT_EQ(json.exit_code, 0) << json.err;
+  EXPECT_TRUE(Contains(json.out, "\"cycle\":777,")) << json.out;
+  EXPECT_TRUE(Contains(json.out, "\"mode\":\"standing\"")) << json.out;
+  EXPECT_TRUE(Contains(json.out, "\"fault_text\":\"e-stop\"")) << json.out;
+  EXPECT_TRUE(Contains(json.out, "{\"name\":\"FL thigh\",\"q\":0.625,")) << json.out;
+  const ChildResult text = RunProgram({kSurefootctl, "top", "--segment", name, "--count", "2", "--rate", "50"});
+  EXPECT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_TRUE(Contains(text.out, "mode standing   cycle 777")) << text.out;
+  EXPECT_TRUE(Contains(text.out, "safety DAMPING (fault: e-stop; latched: e-stop)")) << text.out;
+}
+
+TEST(SurefootctlTopTest, NoSegmentIsExitCodeThree) {
+  const ChildResult result =
+      RunProgram({kSurefootctl, "top", "--segment", "/surefoot-test-none-" + std::to_string(getpid())});
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_TRUE(Contains(result.err, "cannot open it")) << result.err;
 }
 
 // surefootctl against a bridge in this process, on the default domain as surefootd would be.
