@@ -1,0 +1,41 @@
+#pragma once
+/// @file
+/// The lock-step controller interface: a pure step over explicit inputs and outputs, with no
+/// threads, clocks or I/O of its own. The scenario runner calls it at the controller rate
+/// (250 Hz) in simulated time; the daemon's lock-step scheduler implements it with the real
+/// controller (estimation, MPC, WBC, probing) so that a headless run exercises the same code.
+
+#include <chrono>
+#include <string_view>
+
+#include "hal/hardware.h"
+#include "sim/robot_sim.h"
+
+namespace surefoot::sim {
+
+/// A controller in lock-step with the simulator: an identity (non-copyable).
+class Controller {
+ public:
+  Controller() = default;
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
+  virtual ~Controller() = default;
+
+  /// Starts (or restarts) from the measured `state` (its stamp is the start time). Not
+  /// real-time; may allocate.
+  virtual void Reset(const hal::RobotState& state) = 0;
+
+  /// One control cycle at simulated time `t` (the stamp of `state`): reads the measurement and
+  /// writes every joint of `command`. Real-time: allocates nothing, throws nothing.
+  virtual void Step(std::chrono::nanoseconds t, const hal::RobotState& state,
+                    hal::RobotCommand* command) = 0;
+
+  /// Ground truth before the coming Step, only when the run asks for it (`--truth-to-controller`,
+  /// for debugging a controller against a perfect estimate); never otherwise. Default: ignored.
+  virtual void ObserveGroundTruth(const RobotTruth& /*truth*/) {}
+
+  /// Short name, as on the command line ("stand").
+  virtual std::string_view name() const = 0;
+};
+
+}  // namespace surefoot::sim

@@ -1,0 +1,145 @@
+#pragma once
+/// @file
+/// The ODE world every simulated part lives in: one dWorld (double precision), one collision space,
+/// the contact joint group and the near callback, stepped at a fixed rate (1 kHz by default).
+///
+/// Who owns what: the World owns the dWorld, the dSpace and the contacts. The robot (sim/robot_sim.h)
+/// and the terrain (sim/terrain.h) create their bodies and geoms inside it and must be destroyed
+/// before it (destroying the space destroys every geom left in it).
+///
+/// Collisions: geoms whose category bits include kRobotCategory belong to the robot and never
+/// collide with one another (no self-collision); every other geom is terrain. Bodies joined by a
+/// non-contact joint (a plank on its hinge) do not collide either. Contacts are soft (ERP/CFM from a
+/// stiffness and a damping) with Coulomb friction (dContactApprox1: the friction pyramid scaled by
+/// the normal force). The terrain may give each of its geoms its own surface (SetSurfaceFunction).
+///
+/// Determinism: dWorldQuickStep reorders constraints with ODE's process-global random generator;
+/// the constructor seeds it, so a run repeats exactly as long as one world is stepped at a time
+/// per process.
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ode/ode.h>
+
+namespace surefoot::sim {
+
+/// Category bit of the robot's geoms (feet, trunk). Terrain geoms keep ODE's default bits.
+inline constexpr unsigned long kRobotCategory = 1ul << 30;
+
+/// Softness and friction of a contact point, as physical figures: a value. ODE's soft ERP and CFM
+/// follow from them and the time step (MakeSurface).
+struct ContactParams {
+  double friction = 0.5;              ///< Coulomb coefficient mu, >= 0 (paper: 0.5)
+  double stiffness_n_per_m = 1.0e5;   ///< normal stiffness per contact point, > 0
+  double damping_n_s_per_m = 2.0e3;   ///< normal damping per contact point, >= 0
+};
+
+/// The ODE surface of ContactParams for the time step `dt` (s): soft ERP = dt k / (dt k + c),
+/// soft CFM = 1 / (dt k + c), dContactApprox1, mu.
+dSurfaceParameters MakeSurface(const ContactParams& params, double dt);
+
+/// Physics settings: a value. Validate() says what is out of range.
+struct WorldConfig {
+  std::chrono::nanoseconds time_step{std::chrono::milliseconds(1)};  ///< 0.1 ms .. 10 ms
+  bool quick_step = true;         ///< dWorldQuickStep (iterative); false: dWorldStep (exact LCP, slow)
+  int solver_iterations = 20;     ///< dWorldQuickStep iterations, 1 .. 1000
+  double gravity_mps2 = 9.81;     ///< magnitude, along -z of W, 0 .. 20
+  ContactParams contact;          ///< surface of contacts the terrain does not describe
+  int max_contacts_per_pair = 4;  ///< contact points one geom pair may create, 1 .. 64
+};
+
+/// Throws std::invalid_argument naming the field, its value and the allowed range.
+void Validate(const WorldConfig& config);
+
+/// The simulated world: an identity (non-copyable, non-movable).
+class World {
+ public:
+  /// Up to this many robot contact points per step get force feedback (the rest still act).
+  static constexpr int kMaxFeedbackContacts = 256;
+
+  /// Calls dInitODE2 once per process, validates `config` (throws std::invalid_argument), creates
+  /// an empty world and a hash space, and seeds ODE's random generator with `seed`.
+  World(const WorldConfig& config, std::uint64_t seed);
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+  ~World();
+
+  dWorldID ode_world() const { return world_; }
+  dSpaceID space() const { return space_; }
+  const WorldConfig& config() const { return config_; }
+  /// Physics time step, s.
+  double dt() const { return dt_; }
+  /// Simulated time since construction: number of steps times the step.
+  std::chrono::nanoseconds time() const { return time_; }
+  std::int64_t step_count() const { return steps_; }
+
+  /// Surface of a contact with a terrain geom. The function returns false to keep the default
+  /// surface (WorldConfig::contact). For terrain-terrain pairs it is asked for the first geom, then
+  /// the second. Called during Step; it must not allocate.
+  using SurfaceFunction = std::function<bool(dGeomID terrain_geom, dSurfaceParameters* surface)>;
+  void SetSurfaceFunction(SurfaceFunction function);
+
+  /// Functions called with dt (s) before each step's collision detection (motor torques, terrain
+  /// springs), or after the step (state read-back), in the order they were added. Each Add returns
+  /// an id for RemoveHook; whoever adds a hook removes it before it goes away.
+  using StepHook = std::function<void(double dt)>;
+  int AddPreStepHook(StepHook hook);
+  int AddPostStepHook(StepHook hook);
+  void RemoveHook(int id);
+
+  /// A static plane z = height_m (flat ground), terrain category. Returns its geom.
+  dGeomID AddGroundPlane(double height_m);
+
+  /// Records, from the next step on, the contact forces acting on `geom` (a robot geom attached
+  /// to a body). Returns the index for contact_force()/contact_count().
+  int TrackContacts(dGeomID geom);
+  /// Sum of the contact forces on the tracked geom's body from the last step's contacts of that
+  /// geom, in W, N (the ground reaction force, from ODE's joint feedback).
+  const Eigen::Vector3d& contact_force(int tracked) const;
+  /// Number of contact points of the tracked geom in the last step.
+  int contact_count(int tracked) const;
+  /// All contact points created in the last step (robot and terrain).
+  int num_contacts() const { return num_contacts_; }
+
+  /// One physics step: pre-step hooks, collision, dWorldQuickStep (or dWorldStep), contact
+  /// feedback, post-step hooks.
+  void Step();
+
+ private:
+  struct Tracked {
+    dGeomID geom = nullptr;
+    Eigen::Vector3d force = Eigen::Vector3d::Zero();
+    int count = 0;
+  };
+  static void NearCallback(void* data, dGeomID o1, dGeomID o2);
+  void Collide(dGeomID o1, dGeomID o2);
+  int FindTracked(dGeomID geom) const;
+  void SurfaceOf(dGeomID robot_or_terrain, dGeomID terrain, dSurfaceParameters* surface) const;
+
+  WorldConfig config_;
+  double dt_ = 0.0;
+  dWorldID world_ = nullptr;
+  dSpaceID space_ = nullptr;
+  dJointGroupID contacts_ = nullptr;
+  dSurfaceParameters default_surface_{};
+  SurfaceFunction surface_function_;
+  std::vector<std::pair<int, StepHook>> pre_step_;
+  std::vector<std::pair<int, StepHook>> post_step_;
+  int next_hook_id_ = 1;
+  std::vector<Tracked> tracked_;
+  std::vector<dContact> contact_buffer_;
+  std::array<dJointFeedback, kMaxFeedbackContacts> feedback_{};
+  std::array<int, kMaxFeedbackContacts> feedback_owner_{};  // index into tracked_
+  int num_feedback_ = 0;
+  int num_contacts_ = 0;
+  std::chrono::nanoseconds time_{0};
+  std::int64_t steps_ = 0;
+};
+
+}  // namespace surefoot::sim
