@@ -174,13 +174,4 @@ void RobotSim::UpdateTruth(double dt) {
   truth_.trunk_contacts = world_->contact_count(trunk_tracked_);
 }
 
-double CalcStandingHeight(const model::RobotModel& model, const model::Vector12& q) {
-  double lowest = 0.0;
-  for (int leg = 0; leg < model::kNumLegs; ++leg) {
-    const model::Vector3 q_leg = q.segment<3>(model::kJointsPerLeg * leg);
-    lowest = std::min(lowest, model::CalcLegFootPosition(model, leg, q_leg).z());
-  }
-  return -lowest + model.foot_radius();
-}
-
 }  // namespace surefoot::sim

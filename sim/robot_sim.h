@@ -84,8 +84,4 @@ class RobotSim {
   RobotTruth truth_;
 };
 
-/// Height of the base origin above flat ground when the robot stands upright with joint angles q
-/// and its lowest foot sphere touches the ground, m.
-double CalcStandingHeight(const model::RobotModel& model, const model::Vector12& q);
-
 }  // namespace surefoot::sim

@@ -27,22 +27,6 @@ bool IsKnownMode(hal::CommandMode mode) {
 
 }  // namespace
 
-SimHardwareConfig MakeDefaultSimHardwareConfig(const model::RobotModel& model) {
-  SimHardwareConfig config;
-  for (int j = 0; j < model::kNumJoints; ++j) {
-    const model::JointLimits& limits = model.joint_limits(j);
-    MotorParams& motor = config.motors[static_cast<std::size_t>(j)];
-    if (limits.effort > 0.0) motor.torque_limit_nm = limits.effort;
-    // Unitree publishes no motor curve: full torque up to half the URDF's velocity limit, none at
-    // 1.5 times it (the URDF limit is then reached with half the peak torque).
-    if (limits.velocity > 0.0) {
-      motor.full_torque_speed_radps = 0.5 * limits.velocity;
-      motor.no_load_speed_radps = 1.5 * limits.velocity;
-    }
-  }
-  return config;
-}
-
 SimHardware::SimHardware(const SimHardwareConfig& config, World* world, RobotSim* robot,
                          std::uint64_t seed)
     : config_(config), world_(world), robot_(robot), seed_(seed) {

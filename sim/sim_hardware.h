@@ -38,10 +38,6 @@ struct SimHardwareConfig {
   double max_temperature_c = 90.0;       ///< above this a joint reports kOverTemperature
 };
 
-/// The Aliengo's motors: hip and thigh 35.278 N m, calf 44.4 N m (URDF efforts), each with the
-/// default curve, friction and damping of MotorParams scaled to its limit.
-SimHardwareConfig MakeDefaultSimHardwareConfig(const model::RobotModel& model);
-
 /// The simulated hardware: an identity (non-copyable). `world` and `robot` must outlive it.
 class SimHardware final : public hal::Hardware {
  public:

@@ -34,6 +34,8 @@ void Require(bool ok, const char* field, T value, const char* range) {
 
 }  // namespace
 
+bool IsRobotGeom(dGeomID geom) { return dGeomGetCategoryBits(geom) == kRobotCategory; }
+
 dSurfaceParameters MakeSurface(const ContactParams& params, double dt) {
   dSurfaceParameters surface{};
   surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
@@ -76,7 +78,10 @@ World::World(const WorldConfig& config, std::uint64_t seed) : config_(config) {
   dWorldSetQuickStepNumIterations(world_, config_.solver_iterations);
   dWorldSetAutoDisableFlag(world_, 0);
   dWorldSetContactSurfaceLayer(world_, 0.0);
-  default_surface_ = MakeSurface(config_.contact, dt_);
+  robot_surface_ = MakeSurface(config_.contact, dt_);
+  terrain_surface_ = dSurfaceParameters{};
+  terrain_surface_.mode = dContactApprox1;
+  terrain_surface_.mu = config_.contact.friction;
   contact_buffer_.resize(static_cast<std::size_t>(config_.max_contacts_per_pair));
   tracked_.reserve(8);
 }
@@ -131,15 +136,6 @@ int World::FindTracked(dGeomID geom) const {
   return -1;
 }
 
-void World::SurfaceOf(dGeomID first, dGeomID second, dSurfaceParameters* surface) const {
-  const bool first_is_robot = (dGeomGetCategoryBits(first) & kRobotCategory) != 0;
-  if (surface_function_) {
-    if (!first_is_robot && surface_function_(first, surface)) return;
-    if (surface_function_(second, surface)) return;
-  }
-  *surface = default_surface_;
-}
-
 void World::NearCallback(void* data, dGeomID o1, dGeomID o2) {
   auto* self = static_cast<World*>(data);
   if (dGeomIsSpace(o1) || dGeomIsSpace(o2)) {
@@ -150,8 +146,8 @@ void World::NearCallback(void* data, dGeomID o1, dGeomID o2) {
 }
 
 void World::Collide(dGeomID o1, dGeomID o2) {
-  const bool robot1 = (dGeomGetCategoryBits(o1) & kRobotCategory) != 0;
-  const bool robot2 = (dGeomGetCategoryBits(o2) & kRobotCategory) != 0;
+  const bool robot1 = IsRobotGeom(o1);
+  const bool robot2 = IsRobotGeom(o2);
   if (robot1 && robot2) return;  // no self-collision
   // The robot's geom goes first, so that feedback f1 is the force on the robot.
   if (robot2) std::swap(o1, o2);
@@ -163,9 +159,10 @@ void World::Collide(dGeomID o1, dGeomID o2) {
   const int n = dCollide(o1, o2, config_.max_contacts_per_pair, &contact_buffer_[0].geom,
                          sizeof(dContact));
   if (n <= 0) return;
-  dSurfaceParameters surface{};
-  SurfaceOf(o1, o2, &surface);
-  const int tracked = (robot1 || robot2) ? FindTracked(o1) : -1;
+  const bool robot_pair = robot1 || robot2;
+  dSurfaceParameters surface = robot_pair ? robot_surface_ : terrain_surface_;
+  if (surface_function_) surface_function_(o1, o2, robot_pair, &surface);
+  const int tracked = robot_pair ? FindTracked(o1) : -1;
   for (int i = 0; i < n; ++i) {
     dContact& contact = contact_buffer_[static_cast<std::size_t>(i)];
     contact.surface = surface;

@@ -7,7 +7,7 @@
 /// and the terrain (sim/terrain.h) create their bodies and geoms inside it and must be destroyed
 /// before it (destroying the space destroys every geom left in it).
 ///
-/// Collisions: geoms whose category bits include kRobotCategory belong to the robot and never
+/// Collisions: geoms whose category bits are kRobotCategory belong to the robot and never
 /// collide with one another (no self-collision); every other geom is terrain. Bodies joined by a
 /// non-contact joint (a plank on its hinge) do not collide either. Contacts are soft (ERP/CFM from a
 /// stiffness and a damping) with Coulomb friction (dContactApprox1: the friction pyramid scaled by
@@ -29,8 +29,12 @@
 
 namespace surefoot::sim {
 
-/// Category bit of the robot's geoms (feet, trunk). Terrain geoms keep ODE's default bits.
+/// Category bits of the robot's geoms (feet, trunk): exactly this bit. Any other geom is terrain
+/// (ODE's default bits, all ones, included).
 inline constexpr unsigned long kRobotCategory = 1ul << 30;
+
+/// Whether `geom` is one of the robot's (its category bits are exactly kRobotCategory).
+bool IsRobotGeom(dGeomID geom);
 
 /// Softness and friction of a contact point, as physical figures: a value. ODE's soft ERP and CFM
 /// follow from them and the time step (MakeSurface).
@@ -79,10 +83,13 @@ class World {
   std::chrono::nanoseconds time() const { return time_; }
   std::int64_t step_count() const { return steps_; }
 
-  /// Surface of a contact with a terrain geom. The function returns false to keep the default
-  /// surface (WorldConfig::contact). For terrain-terrain pairs it is asked for the first geom, then
-  /// the second. Called during Step; it must not allocate.
-  using SurfaceFunction = std::function<bool(dGeomID terrain_geom, dSurfaceParameters* surface)>;
+  /// Chooses the surface of a colliding pair. It is called once per pair that touches, with
+  /// `surface` preset to the default: for a robot pair (robot_pair true; `first` is the robot's
+  /// geom, `second` the terrain's) the soft WorldConfig::contact, for a terrain pair a rigid
+  /// contact (the world's ERP/CFM) with WorldConfig::contact.friction. It may change it. Called
+  /// during Step; it must not allocate.
+  using SurfaceFunction =
+      std::function<void(dGeomID first, dGeomID second, bool robot_pair, dSurfaceParameters* surface)>;
   void SetSurfaceFunction(SurfaceFunction function);
 
   /// Functions called with dt (s) before each step's collision detection (motor torques, terrain
@@ -120,14 +127,14 @@ class World {
   static void NearCallback(void* data, dGeomID o1, dGeomID o2);
   void Collide(dGeomID o1, dGeomID o2);
   int FindTracked(dGeomID geom) const;
-  void SurfaceOf(dGeomID robot_or_terrain, dGeomID terrain, dSurfaceParameters* surface) const;
 
   WorldConfig config_;
   double dt_ = 0.0;
   dWorldID world_ = nullptr;
   dSpaceID space_ = nullptr;
   dJointGroupID contacts_ = nullptr;
-  dSurfaceParameters default_surface_{};
+  dSurfaceParameters robot_surface_{};
+  dSurfaceParameters terrain_surface_{};
   SurfaceFunction surface_function_;
   std::vector<std::pair<int, StepHook>> pre_step_;
   std::vector<std::pair<int, StepHook>> post_step_;
