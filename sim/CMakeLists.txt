@@ -19,10 +19,18 @@ set(SUREFOOT_SIM_WORLD_SOURCES
     sim_hardware.cc
     sim_config.cc
     stand_controller.cc
-    telemetry.cc)
+    telemetry.cc
+    simulation.cc
+    scenario_runner.cc)
 set(SUREFOOT_SIM_WORLD_DEPS surefoot::model surefoot::hal surefoot::config PkgConfig::ODE Eigen3::Eigen)
 # ---- end simworld ----
 
 surefoot_add_library(sim
   SOURCES ${SUREFOOT_SIM_TERRAIN_SOURCES} ${SUREFOOT_SIM_WORLD_SOURCES}
   DEPS ${SUREFOOT_SIM_TERRAIN_DEPS} ${SUREFOOT_SIM_WORLD_DEPS})
+
+# surefoot-sim: headless scenario runs.
+add_executable(surefoot_sim_main surefoot_sim_main.cc)
+set_target_properties(surefoot_sim_main PROPERTIES OUTPUT_NAME surefoot-sim)
+target_link_libraries(surefoot_sim_main PRIVATE surefoot::sim)
+surefoot_target_defaults(surefoot_sim_main)

@@ -60,6 +60,7 @@ void StandController::Reset(const hal::RobotState& state) {
     // A joint that does not report starts at the stance, which is where it is sent anyway.
     q_start_[j] = std::isfinite(measured) ? measured : q_nominal_[j];
   }
+  already_standing_ = (q_nominal_ - q_start_).cwiseAbs().maxCoeff() < kAlreadyStandingRad;
 }
 
 void StandController::Step(std::chrono::nanoseconds t, const hal::RobotState& /*state*/,
@@ -76,7 +77,7 @@ void StandController::Step(std::chrono::nanoseconds t, const hal::RobotState& /*
     joint.velocity = s_dot * (q_nominal_[j] - q_start_[j]);
     joint.kp = config_.kp;
     joint.kd = config_.kd;
-    joint.torque = s * tau_gravity_[j];
+    joint.torque = (already_standing_ ? 1.0 : s) * tau_gravity_[j];
   }
 }
 

@@ -4,7 +4,9 @@
 /// `duration_s` (smoothstep), then hold. A gravity feed-forward torque, ramped in with the same
 /// profile, carries the robot's weight at the nominal stance: the joint torques of the static
 /// equilibrium with all four feet on flat ground (RNEA gravity terms minus J^T f, with the
-/// least-norm foot forces that balance the base), so that the PD only corrects errors.
+/// least-norm foot forces that balance the base), so that the PD only corrects errors. A robot
+/// that is already at the stance at Reset (every joint within kAlreadyStandingRad) is standing:
+/// it gets the whole feed-forward at once, so that it does not sag while the ramp runs.
 
 #include <chrono>
 
@@ -16,6 +18,8 @@ namespace surefoot::sim {
 
 class StandController final : public Controller {
  public:
+  static constexpr double kAlreadyStandingRad = 0.05;
+
   /// Throws std::invalid_argument if a figure of `config` is out of range (duration > 0, gains
   /// >= 0, all finite), naming the field and value. `q_nominal`: the stance, rad (Surefoot
   /// joint order). Computes the feed-forward once (allocates).
@@ -37,6 +41,7 @@ class StandController final : public Controller {
   model::Vector12 q_start_ = model::Vector12::Zero();
   model::Vector12 tau_gravity_ = model::Vector12::Zero();
   std::chrono::nanoseconds t_start_{0};
+  bool already_standing_ = false;
 };
 
 /// Static-equilibrium joint torques for `q` with the base upright and every foot on flat ground:

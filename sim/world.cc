@@ -161,7 +161,7 @@ void World::Collide(dGeomID o1, dGeomID o2) {
   if (n <= 0) return;
   const bool robot_pair = robot1 || robot2;
   dSurfaceParameters surface = robot_pair ? robot_surface_ : terrain_surface_;
-  if (surface_function_) surface_function_(o1, o2, robot_pair, &surface);
+  if (surface_function_) surface_function_(o1, o2, robot_pair, n, &surface);
   const int tracked = robot_pair ? FindTracked(o1) : -1;
   for (int i = 0; i < n; ++i) {
     dContact& contact = contact_buffer_[static_cast<std::size_t>(i)];

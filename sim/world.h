@@ -83,13 +83,14 @@ class World {
   std::chrono::nanoseconds time() const { return time_; }
   std::int64_t step_count() const { return steps_; }
 
-  /// Chooses the surface of a colliding pair. It is called once per pair that touches, with
-  /// `surface` preset to the default: for a robot pair (robot_pair true; `first` is the robot's
-  /// geom, `second` the terrain's) the soft WorldConfig::contact, for a terrain pair a rigid
-  /// contact (the world's ERP/CFM) with WorldConfig::contact.friction. It may change it. Called
-  /// during Step; it must not allocate.
-  using SurfaceFunction =
-      std::function<void(dGeomID first, dGeomID second, bool robot_pair, dSurfaceParameters* surface)>;
+  /// Chooses the surface of a colliding pair. It is called once per pair that touches, with the
+  /// number of contact points dCollide gave for it and `surface` preset to the default: for a
+  /// robot pair (robot_pair true; `first` is the robot's geom, `second` the terrain's) the soft
+  /// WorldConfig::contact per point, for a terrain pair a rigid contact (the world's ERP/CFM)
+  /// with WorldConfig::contact.friction. It may change it. Called during Step; it must not
+  /// allocate.
+  using SurfaceFunction = std::function<void(dGeomID first, dGeomID second, bool robot_pair,
+                                             int contact_count, dSurfaceParameters* surface)>;
   void SetSurfaceFunction(SurfaceFunction function);
 
   /// Functions called with dt (s) before each step's collision detection (motor torques, terrain

@@ -21,5 +21,20 @@ surefoot_add_gtest(sim_terrain_alloc_test
 # ---- end simterrain ----
 
 # ---- world, robot, hardware, runner (branch simworld) ----
-surefoot_add_gtest(sim_robot_test SOURCES robot_sim_test.cc DEPS surefoot::sim LABELS sim)
+surefoot_add_gtest(sim_world_test
+  SOURCES world_test.cc motor_model_test.cc sensors_test.cc sim_config_test.cc
+  DEPS surefoot::sim
+  LABELS sim)
+surefoot_add_gtest(sim_robot_test
+  SOURCES robot_sim_test.cc stand_controller_test.cc
+  DEPS surefoot::sim
+  LABELS sim)
+surefoot_add_gtest(sim_stand_alloc_test
+  SOURCES stand_controller_alloc_test.cc
+  DEPS surefoot::sim
+  LABELS sim)
+surefoot_add_gtest(sim_runner_test
+  SOURCES runner_test.cc
+  DEPS surefoot::sim
+  LABELS sim)
 # ---- end simworld ----

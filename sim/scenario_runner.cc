@@ -1,0 +1,409 @@
+#include "sim/scenario_runner.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <numbers>
+#include <sstream>
+
+#include "config/yaml_reader.h"
+#include "model/algorithms.h"
+#include "sim/scenario.h"
+#include "sim/sim_config.h"
+#include "sim/simulation.h"
+#include "sim/stand_controller.h"
+#include "sim/telemetry.h"
+#include "sim/terrain.h"
+
+namespace surefoot::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr double kControlRateHz = 250.0;      // the WBC rate the daemon runs at
+constexpr double kRockMovedThreshold = 0.02;  // m: a rock displaced more than this has moved
+
+std::string NeedValue(const std::vector<std::string>& args, std::size_t* i, const std::string& flag,
+                      const std::optional<std::string>& inline_value) {
+  if (inline_value) return *inline_value;
+  if (*i + 1 >= args.size()) throw UsageError(flag + " needs a value");
+  return args[++*i];
+}
+
+double ParsePositive(const std::string& flag, const std::string& text) {
+  double value = 0.0;
+  const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (result.ec != std::errc() || result.ptr != text.data() + text.size() || !std::isfinite(value) ||
+      value <= 0.0) {
+    throw UsageError(flag + " " + text + ": not a positive number");
+  }
+  return value;
+}
+
+std::string JsonString(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buffer[8];
+          std::snprintf(buffer, sizeof(buffer), "\\u%04x", c);
+          out += buffer;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string JsonNumber(double value) {
+  if (!std::isfinite(value)) return "null";
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, 9);
+  return std::string(buffer, result.ptr);
+}
+
+double TiltOf(const model::Matrix3& R_WB) {
+  return std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0));
+}
+
+}  // namespace
+
+std::string UsageText() {
+  return "usage: surefoot-sim run SCENARIO [--seed N] [--out DIR] [--duration S]\n"
+         "                        [--controller stand] [--config DIR] [--telemetry-hz F]\n"
+         "                        [--truth-to-controller] [--quiet]\n"
+         "       surefoot-sim --help\n"
+         "\n"
+         "Runs a scenario (config/scenarios/*.yaml) headless with a controller in lock-step\n"
+         "(controller 250 Hz, physics 1 kHz), faster than real time, and writes DIR/metrics.json\n"
+         "and DIR/telemetry.csv (PlotJuggler-readable, time in the first column).\n"
+         "\n"
+         "  --seed N              terrain, sensor and solver seed (default: the scenario's)\n"
+         "  --out DIR             output folder, created if missing (default out/run)\n"
+         "  --duration S          simulated seconds at most (default: the scenario's)\n"
+         "  --controller NAME     stand: joint PD to the nominal stance, then hold (default)\n"
+         "  --config DIR          folder with aliengo.urdf and sim.yaml (default config)\n"
+         "  --telemetry-hz F      telemetry rows per simulated second, <= 250 (default 50)\n"
+         "  --truth-to-controller hand the controller the ground truth (debugging only)\n"
+         "  --quiet               no progress lines on stderr\n"
+         "\n"
+         "Exit: 0 run ended (see metrics.json for the outcome), 1 bad scenario or config file,\n"
+         "2 bad arguments, 130 interrupted (Ctrl-C; what was recorded is written).\n";
+}
+
+RunOptions ParseRunArguments(const std::vector<std::string>& args) {
+  RunOptions options;
+  bool have_scenario = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string flag = args[i];
+    std::optional<std::string> inline_value;
+    if (flag.rfind("--", 0) == 0) {
+      const std::size_t equals = flag.find('=');
+      if (equals != std::string::npos) {
+        inline_value = flag.substr(equals + 1);
+        flag = flag.substr(0, equals);
+      }
+    }
+    if (flag == "--seed") {
+      const std::string text = NeedValue(args, &i, flag, inline_value);
+      std::uint64_t seed = 0;
+      const auto result = std::from_chars(text.data(), text.data() + text.size(), seed);
+      if (result.ec != std::errc() || result.ptr != text.data() + text.size() || text.empty()) {
+        throw UsageError("--seed " + text + ": not a non-negative integer");
+      }
+      options.seed = seed;
+    } else if (flag == "--out") {
+      options.out_dir = NeedValue(args, &i, flag, inline_value);
+      if (options.out_dir.empty()) throw UsageError("--out needs a folder");
+    } else if (flag == "--duration") {
+      options.duration_s = ParsePositive(flag, NeedValue(args, &i, flag, inline_value));
+    } else if (flag == "--controller") {
+      options.controller = NeedValue(args, &i, flag, inline_value);
+      if (options.controller != "stand") {
+        throw UsageError("--controller " + options.controller + ": unknown (allowed: stand)");
+      }
+    } else if (flag == "--config") {
+      options.config_dir = NeedValue(args, &i, flag, inline_value);
+    } else if (flag == "--telemetry-hz") {
+      options.telemetry_rate_hz = ParsePositive(flag, NeedValue(args, &i, flag, inline_value));
+      if (options.telemetry_rate_hz > kControlRateHz) {
+        throw UsageError("--telemetry-hz " + std::to_string(options.telemetry_rate_hz) +
+                         ": more than the controller rate (allowed (0, 250])");
+      }
+    } else if (flag == "--truth-to-controller" && !inline_value) {
+      options.truth_to_controller = true;
+    } else if (flag == "--quiet" && !inline_value) {
+      options.quiet = true;
+    } else if (flag.rfind("-", 0) == 0 && flag.size() > 1) {
+      throw UsageError("unknown option " + args[i]);
+    } else if (have_scenario) {
+      throw UsageError("one scenario only, got a second: " + flag);
+    } else {
+      options.scenario = flag;
+      have_scenario = true;
+    }
+  }
+  if (!have_scenario) throw UsageError("run needs a SCENARIO file");
+  return options;
+}
+
+const char* ToString(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::kGoalReached: return "goal_reached";
+    case Outcome::kFell: return "fell";
+    case Outcome::kTimeOut: return "time_out";
+    case Outcome::kInterrupted: return "interrupted";
+  }
+  return "unknown";
+}
+
+void WriteMetricsJson(const RunMetrics& m, const std::filesystem::path& path) {
+  std::ostringstream json;
+  json << "{\n";
+  json << "  \"scenario\": " << JsonString(m.scenario) << ",\n";
+  json << "  \"seed\": " << m.seed << ",\n";
+  json << "  \"controller\": " << JsonString(m.controller) << ",\n";
+  json << "  \"outcome\": " << JsonString(ToString(m.outcome)) << ",\n";
+  json << "  \"time_s\": " << JsonNumber(m.time_s) << ",\n";
+  json << "  \"duration_s\": " << JsonNumber(m.duration_s) << ",\n";
+  json << "  \"wall_time_s\": " << JsonNumber(m.wall_time_s) << ",\n";
+  json << "  \"real_time_factor\": "
+       << JsonNumber(m.wall_time_s > 0.0 ? m.time_s / m.wall_time_s : 0.0) << ",\n";
+  json << "  \"start_x_m\": " << JsonNumber(m.start_x_m) << ",\n";
+  json << "  \"final_x_m\": " << JsonNumber(m.final_x_m) << ",\n";
+  json << "  \"distance_m\": " << JsonNumber(m.distance_m) << ",\n";
+  json << "  \"course_length_m\": " << JsonNumber(m.course_length_m) << ",\n";
+  json << "  \"falls\": " << m.falls << ",\n";
+  json << "  \"fall_time_s\": " << (m.falls > 0 ? JsonNumber(m.fall_time_s) : "null") << ",\n";
+  json << "  \"fall_reason\": " << (m.falls > 0 ? JsonString(m.fall_reason) : "null") << ",\n";
+  json << "  \"min_base_height_m\": " << JsonNumber(m.min_base_height_m) << ",\n";
+  json << "  \"max_tilt_deg\": " << JsonNumber(m.max_tilt_deg) << ",\n";
+  json << "  \"feet_trapped\": " << m.trapped_feet.size() << ",\n";
+  json << "  \"trapped_feet\": [";
+  for (std::size_t i = 0; i < m.trapped_feet.size(); ++i) {
+    json << (i ? ", " : "") << "{\"leg\": " << JsonString(std::string(model::LegName(m.trapped_feet[i].leg)))
+         << ", \"time_s\": " << JsonNumber(m.trapped_feet[i].time_s) << "}";
+  }
+  json << "],\n";
+  json << "  \"tilted_planks\": " << m.tilted_planks.size() << ",\n";
+  json << "  \"tilted_plank_list\": [";
+  for (std::size_t i = 0; i < m.tilted_planks.size(); ++i) {
+    json << (i ? ", " : "") << "{\"index\": " << m.tilted_planks[i].first
+         << ", \"max_tilt_deg\": " << JsonNumber(m.tilted_planks[i].second) << "}";
+  }
+  json << "],\n";
+  json << "  \"missing_planks\": [";
+  for (std::size_t i = 0; i < m.missing_planks.size(); ++i) json << (i ? ", " : "") << m.missing_planks[i];
+  json << "],\n";
+  json << "  \"broken_blocks\": " << m.broken_blocks.size() << ",\n";
+  json << "  \"broken_block_list\": [";
+  for (std::size_t i = 0; i < m.broken_blocks.size(); ++i) json << (i ? ", " : "") << m.broken_blocks[i];
+  json << "],\n";
+  json << "  \"moved_rocks\": " << m.moved_rocks << ",\n";
+  json << "  \"max_rock_displacement_m\": " << JsonNumber(m.max_rock_displacement_m) << ",\n";
+  json << "  \"telemetry_rows\": " << m.telemetry_rows << "\n";
+  json << "}\n";
+  std::ofstream out(path, std::ios::out | std::ios::trunc | std::ios::binary);
+  out << json.str();
+  out.flush();
+  if (!out) throw std::runtime_error("metrics: cannot write " + path.string());
+}
+
+RunMetrics RunScenario(const RunOptions& options, const std::atomic<bool>* stop,
+                       const ProgressFunction& progress) {
+  const Scenario scenario = LoadScenario(options.scenario);
+  const model::RobotModel model = model::RobotModel::LoadFromFile(options.config_dir / "aliengo.urdf");
+  const std::filesystem::path sim_file = options.config_dir / "sim.yaml";
+  const SimConfig config =
+      std::filesystem::exists(sim_file) ? LoadSimConfig(sim_file) : DefaultSimConfig();
+
+  RunMetrics metrics;
+  metrics.scenario = scenario.name;
+  metrics.seed = options.seed.value_or(scenario.default_seed);
+  metrics.controller = options.controller;
+  metrics.duration_s = options.duration_s.value_or(std::chrono::duration<double>(scenario.duration).count());
+  metrics.course_length_m = scenario.course_length;
+
+  const model::Vector12 q_stance = model::NominalStanceJoints();
+  Simulation sim(model, config, scenario.terrain, scenario.start, q_stance, metrics.seed);
+  StandController controller(model, config::StandUpConfig{}, q_stance, config.world.gravity_mps2);
+
+  const double dt = sim.world().dt();
+  const auto steps_per_cycle = static_cast<int>(std::lround(1.0 / (kControlRateHz * dt)));
+  if (steps_per_cycle < 1 || std::abs(steps_per_cycle * dt * kControlRateHz - 1.0) > 1e-9) {
+    throw std::runtime_error("sim.yaml: world.time_step_s = " + std::to_string(dt) +
+                             " does not divide the controller period 0.004 s");
+  }
+  const int telemetry_every = std::max(1, static_cast<int>(std::lround(kControlRateHz / options.telemetry_rate_hz)));
+  const auto cycles = static_cast<long>(std::llround(metrics.duration_s * kControlRateHz));
+
+  SimHardware& hardware = sim.hardware();
+  if (hardware.Init() != hal::TransitionStatus::kOk || hardware.Configure() != hal::TransitionStatus::kOk) {
+    throw std::runtime_error("sim hardware: " + hardware.last_error());
+  }
+  hal::RobotState state;
+  hal::RobotCommand command;
+  hardware.Read(&state);
+  controller.Reset(state);
+  if (hardware.Activate() != hal::TransitionStatus::kOk) {
+    throw std::runtime_error("sim hardware: " + hardware.last_error());
+  }
+
+  std::filesystem::create_directories(options.out_dir);
+  TelemetryWriter telemetry(options.out_dir / "telemetry.csv");
+  const RobotSim& robot = sim.robot();
+  const Terrain& terrain = sim.terrain();
+  TerrainTruth terrain_truth;
+  metrics.start_x_m = robot.truth().X_WB.translation().x();
+  metrics.min_base_height_m = std::numeric_limits<double>::infinity();
+  std::array<bool, model::kNumLegs> trapped{};
+  bool was_fallen = false;
+  const Clock::time_point wall_start = Clock::now();
+  const double fall_tilt = config.evaluation.fall_max_tilt_deg * std::numbers::pi / 180.0;
+
+  Outcome outcome = Outcome::kTimeOut;
+  for (long cycle = 0; cycle < cycles; ++cycle) {
+    if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
+      outcome = Outcome::kInterrupted;
+      break;
+    }
+    hardware.Read(&state);
+    if (options.truth_to_controller) controller.ObserveGroundTruth(robot.truth());
+    controller.Step(state.stamp, state, &command);
+    hardware.Write(command);
+    for (int k = 0; k < steps_per_cycle; ++k) sim.Step();
+
+    const RobotTruth& truth = robot.truth();
+    const double time_s = std::chrono::duration<double>(sim.world().time()).count();
+    const model::Vector3& p_WB = truth.X_WB.translation();
+    const double height = p_WB.z() - terrain.NominalHeightAt(p_WB.x(), p_WB.y());
+    const double tilt = TiltOf(truth.X_WB.linear());
+    metrics.time_s = time_s;
+    metrics.final_x_m = p_WB.x();
+    metrics.distance_m = p_WB.x() - metrics.start_x_m;
+    metrics.min_base_height_m = std::min(metrics.min_base_height_m, height);
+    metrics.max_tilt_deg = std::max(metrics.max_tilt_deg, tilt * 180.0 / std::numbers::pi);
+    for (int leg = 0; leg < model::kNumLegs; ++leg) {
+      const auto k = static_cast<std::size_t>(leg);
+      const bool under = terrain.IsUnderPlank(truth.p_WF[k]);
+      if (under && !trapped[k]) metrics.trapped_feet.push_back(TrappedFoot{leg, time_s});
+      trapped[k] = under;
+    }
+    terrain.CalcTruth(&terrain_truth);
+
+    const bool fallen = height < config.evaluation.fall_min_height_m || tilt > fall_tilt;
+    // A fall counts once, until the robot is up again.
+    if (fallen && !was_fallen) {
+      ++metrics.falls;
+      if (metrics.fall_time_s < 0.0) {
+        metrics.fall_time_s = time_s;
+        metrics.fall_reason = height < config.evaluation.fall_min_height_m ? "height" : "tilt";
+      }
+    }
+    was_fallen = fallen;
+    if ((cycle + 1) % telemetry_every == 0) {
+      double max_tilt = 0.0;
+      for (const PlankTruth& plank : terrain_truth.planks) max_tilt = std::max(max_tilt, plank.max_tilt);
+      TelemetryFrame frame{time_s, &truth, &state, &command, &hardware.motor_torques(),
+                           terrain_truth.tilted_planks, terrain_truth.broken_blocks, max_tilt};
+      telemetry.Write(frame);
+    }
+    if (progress && (cycle + 1) % static_cast<long>(kControlRateHz) == 0) {
+      metrics.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+      metrics.telemetry_rows = telemetry.rows();
+      progress(metrics);
+    }
+    if (fallen && config.evaluation.stop_on_fall) {
+      outcome = Outcome::kFell;
+      break;
+    }
+    if (p_WB.x() >= scenario.course_length) {
+      outcome = Outcome::kGoalReached;
+      break;
+    }
+  }
+  hardware.Deactivate();
+  telemetry.Flush();
+  metrics.outcome = outcome;
+  metrics.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  metrics.telemetry_rows = telemetry.rows();
+  terrain.CalcTruth(&terrain_truth);
+  for (const PlankTruth& plank : terrain_truth.planks) {
+    if (plank.tilted) metrics.tilted_planks.emplace_back(plank.index, plank.max_tilt * 180.0 / std::numbers::pi);
+  }
+  metrics.missing_planks = terrain_truth.missing_planks;
+  for (const BlockTruth& block : terrain_truth.blocks) {
+    if (block.broken) metrics.broken_blocks.push_back(block.index);
+  }
+  for (const RockTruth& rock : terrain_truth.rocks) {
+    if (rock.displacement > kRockMovedThreshold) ++metrics.moved_rocks;
+    metrics.max_rock_displacement_m = std::max(metrics.max_rock_displacement_m, rock.displacement);
+  }
+  if (!std::isfinite(metrics.min_base_height_m)) metrics.min_base_height_m = 0.0;
+  WriteMetricsJson(metrics, options.out_dir / "metrics.json");
+  return metrics;
+}
+
+int RunCommandLine(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                   const std::atomic<bool>* stop) {
+  if (args.empty()) {
+    err << "surefoot-sim: a command is needed\n" << UsageText();
+    return 2;
+  }
+  if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    out << UsageText();
+    return 0;
+  }
+  if (args[0] != "run") {
+    err << "surefoot-sim: unknown command " << args[0] << "\n" << UsageText();
+    return 2;
+  }
+  RunOptions options;
+  try {
+    options = ParseRunArguments(std::vector<std::string>(args.begin() + 1, args.end()));
+  } catch (const UsageError& error) {
+    err << "surefoot-sim run: " << error.what() << "\n" << UsageText();
+    return 2;
+  }
+  const ProgressFunction progress = [&err, &options](const RunMetrics& m) {
+    if (options.quiet) return;
+    char line[256];
+    std::snprintf(line, sizeof(line),
+                  "[%s seed %llu] t %.0f/%.0f s  x %.3f m (goal %.2f)  falls %d  tilted %zu  "
+                  "trapped %zu  RTF %.1fx\n",
+                  m.scenario.c_str(), static_cast<unsigned long long>(m.seed), m.time_s, m.duration_s,
+                  m.final_x_m, m.course_length_m, m.falls,
+                  m.tilted_planks.size(), m.trapped_feet.size(),
+                  m.wall_time_s > 0.0 ? m.time_s / m.wall_time_s : 0.0);
+    err << line << std::flush;
+  };
+  RunMetrics metrics;
+  try {
+    metrics = RunScenario(options, stop, progress);
+  } catch (const std::exception& error) {
+    err << "surefoot-sim: " << error.what() << "\n";
+    return 1;
+  }
+  char summary[512];
+  std::snprintf(summary, sizeof(summary),
+                "%s: %s after %.3f s (RTF %.1fx): distance %.3f m, falls %d, feet trapped %zu, "
+                "tilted planks %zu, broken blocks %zu; wrote %s\n",
+                metrics.scenario.c_str(), ToString(metrics.outcome), metrics.time_s,
+                metrics.wall_time_s > 0.0 ? metrics.time_s / metrics.wall_time_s : 0.0,
+                metrics.distance_m, metrics.falls, metrics.trapped_feet.size(),
+                metrics.tilted_planks.size(), metrics.broken_blocks.size(),
+                (options.out_dir / "metrics.json").string().c_str());
+  out << summary;
+  return metrics.outcome == Outcome::kInterrupted ? 130 : 0;
+}
+
+}  // namespace surefoot::sim

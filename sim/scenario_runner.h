@@ -1,0 +1,110 @@
+#pragma once
+/// @file
+/// Headless scenario runs: `surefoot-sim run SCENARIO [options]` steps a Simulation with a
+/// Controller in lock-step (controller at the WBC rate, 250 Hz; physics at 1 kHz), as fast as the
+/// machine allows, and writes DIR/metrics.json (the outcome and what happened to the terrain) and
+/// DIR/telemetry.csv (sim/telemetry.h). Runs are deterministic: the same scenario, seed and
+/// configuration give byte-identical telemetry.
+///
+/// Ground truth is used to judge the run (falls, trapped feet, distance) and for telemetry; the
+/// controller sees only hal::RobotState unless `--truth-to-controller` is given.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "model/robot_model.h"
+
+namespace surefoot::sim {
+
+/// What `surefoot-sim run` was asked to do: a value.
+struct RunOptions {
+  std::filesystem::path scenario;              ///< config/scenarios/*.yaml
+  std::optional<std::uint64_t> seed;           ///< the scenario's default seed if empty
+  std::filesystem::path out_dir = "out/run";   ///< created if missing
+  std::optional<double> duration_s;            ///< the scenario's duration if empty; > 0
+  std::string controller = "stand";            ///< the only one until the daemon's lands
+  std::filesystem::path config_dir = "config"; ///< aliengo.urdf, sim.yaml
+  double telemetry_rate_hz = 50.0;             ///< rows per simulated second, (0, control rate]
+  bool truth_to_controller = false;            ///< hand the controller the ground truth too
+  bool quiet = false;                          ///< no progress lines
+};
+
+/// Bad command-line arguments (exit code 2); what() says which and why.
+class UsageError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// The usage text of `surefoot-sim` (for --help and usage errors).
+std::string UsageText();
+
+/// Parses the arguments after `run` (e.g. {"config/scenarios/planks.yaml", "--seed", "2"}).
+/// Throws UsageError naming the offending argument.
+RunOptions ParseRunArguments(const std::vector<std::string>& args);
+
+enum class Outcome { kGoalReached, kFell, kTimeOut, kInterrupted };
+const char* ToString(Outcome outcome);
+
+/// One trapping of a foot under a plank (rising edge of Terrain::IsUnderPlank).
+struct TrappedFoot {
+  int leg = 0;
+  double time_s = 0.0;
+};
+
+/// The result of a run, as written to metrics.json: a value.
+struct RunMetrics {
+  std::string scenario;
+  std::uint64_t seed = 0;
+  std::string controller;
+  Outcome outcome = Outcome::kTimeOut;
+  double time_s = 0.0;           ///< simulated time run
+  double duration_s = 0.0;       ///< simulated time allowed
+  double wall_time_s = 0.0;
+  double start_x_m = 0.0;
+  double final_x_m = 0.0;
+  double distance_m = 0.0;       ///< final_x - start_x, along the course (x of W)
+  double course_length_m = 0.0;  ///< goal: base x >= this
+  int falls = 0;
+  double fall_time_s = -1.0;     ///< first fall, -1 if none
+  std::string fall_reason;       ///< "height" or "tilt", empty if none
+  double min_base_height_m = 0.0;  ///< over the terrain's nominal height
+  double max_tilt_deg = 0.0;
+  std::vector<TrappedFoot> trapped_feet;
+  std::vector<std::pair<int, double>> tilted_planks;  ///< (plank index, max tilt deg)
+  std::vector<int> missing_planks;
+  std::vector<int> broken_blocks;
+  int moved_rocks = 0;           ///< rocks displaced more than 2 cm
+  double max_rock_displacement_m = 0.0;
+  int telemetry_rows = 0;
+};
+
+/// Writes `metrics` as JSON to `path`. Throws std::runtime_error naming the path on failure.
+void WriteMetricsJson(const RunMetrics& metrics, const std::filesystem::path& path);
+
+/// Called about once per simulated second with the metrics so far (progress lines, tests).
+using ProgressFunction = std::function<void(const RunMetrics& so_far)>;
+
+/// Runs `options`: loads the scenario (config::ConfigError on a bad file), the robot and the sim
+/// config, runs until the goal, a fall (if the config stops on falls), the duration, or `stop`
+/// becoming true (SIGINT), and writes metrics.json and telemetry.csv into options.out_dir
+/// whatever ended the run. Throws std::runtime_error (or config::ConfigError) when a file cannot
+/// be read or written.
+RunMetrics RunScenario(const RunOptions& options, const std::atomic<bool>* stop,
+                       const ProgressFunction& progress);
+
+/// The whole command line of `surefoot-sim` (argv[0] excluded): returns the exit code. 0: the
+/// run ended (whatever its outcome) or --help; 1: a bad scenario or config file, or an I/O error
+/// (the message on `err`); 2: bad arguments (message and usage on `err`); 130: interrupted by
+/// `stop` (metrics and telemetry still written).
+int RunCommandLine(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                   const std::atomic<bool>* stop);
+
+}  // namespace surefoot::sim
