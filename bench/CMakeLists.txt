@@ -9,3 +9,8 @@ endif()
 if(TARGET surefoot_hal_can)
   surefoot_add_benchmark(bench_can SOURCES bench_can.cc DEPS surefoot::hal_can)
 endif()
+
+# sim: real-time factor of the plank scenario with the robot standing (QuickStep and dWorldStep).
+if(TARGET surefoot_sim)
+  surefoot_add_benchmark(bench_sim SOURCES bench_sim.cc DEPS surefoot::sim)
+endif()

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "config/config_loader.h"
 #include "config/yaml_reader.h"
 #include "model/algorithms.h"
 #include "sim/scenario.h"
@@ -23,7 +24,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr double kControlRateHz = 250.0;      // the WBC rate the daemon runs at
 constexpr double kRockMovedThreshold = 0.02;  // m: a rock displaced more than this has moved
 
 std::string NeedValue(const std::vector<std::string>& args, std::size_t* i, const std::string& flag,
@@ -91,8 +91,9 @@ std::string UsageText() {
          "  --out DIR             output folder, created if missing (default out/run)\n"
          "  --duration S          simulated seconds at most (default: the scenario's)\n"
          "  --controller NAME     stand: joint PD to the nominal stance, then hold (default)\n"
-         "  --config DIR          folder with aliengo.urdf and sim.yaml (default config)\n"
-         "  --telemetry-hz F      telemetry rows per simulated second, <= 250 (default 50)\n"
+         "  --config DIR          folder with robot.yaml, controller.yaml, sim.yaml (default config)\n"
+         "  --telemetry-hz F      telemetry rows per simulated second, at most one per control\n"
+         "                        cycle (default 50)\n"
          "  --truth-to-controller hand the controller the ground truth (debugging only)\n"
          "  --quiet               no progress lines on stderr\n"
          "\n"
@@ -135,10 +136,6 @@ RunOptions ParseRunArguments(const std::vector<std::string>& args) {
       options.config_dir = NeedValue(args, &i, flag, inline_value);
     } else if (flag == "--telemetry-hz") {
       options.telemetry_rate_hz = ParsePositive(flag, NeedValue(args, &i, flag, inline_value));
-      if (options.telemetry_rate_hz > kControlRateHz) {
-        throw UsageError("--telemetry-hz " + std::to_string(options.telemetry_rate_hz) +
-                         ": more than the controller rate (allowed (0, 250])");
-      }
     } else if (flag == "--truth-to-controller" && !inline_value) {
       options.truth_to_controller = true;
     } else if (flag == "--quiet" && !inline_value) {
@@ -221,10 +218,11 @@ void WriteMetricsJson(const RunMetrics& m, const std::filesystem::path& path) {
 RunMetrics RunScenario(const RunOptions& options, const std::atomic<bool>* stop,
                        const ProgressFunction& progress) {
   const Scenario scenario = LoadScenario(options.scenario);
-  const model::RobotModel model = model::RobotModel::LoadFromFile(options.config_dir / "aliengo.urdf");
-  const std::filesystem::path sim_file = options.config_dir / "sim.yaml";
-  const SimConfig config =
-      std::filesystem::exists(sim_file) ? LoadSimConfig(sim_file) : DefaultSimConfig();
+  const config::RobotConfig robot_config = config::LoadRobotConfig(options.config_dir / "robot.yaml");
+  const config::ControllerConfig controller_config =
+      config::LoadControllerConfig(options.config_dir / "controller.yaml");
+  const SimConfig config = LoadSimConfig(options.config_dir / "sim.yaml");
+  const model::RobotModel model = model::RobotModel::LoadFromFile(robot_config.urdf);
 
   RunMetrics metrics;
   metrics.scenario = scenario.name;
@@ -233,18 +231,23 @@ RunMetrics RunScenario(const RunOptions& options, const std::atomic<bool>* stop,
   metrics.duration_s = options.duration_s.value_or(std::chrono::duration<double>(scenario.duration).count());
   metrics.course_length_m = scenario.course_length;
 
-  const model::Vector12 q_stance = model::NominalStanceJoints();
+  const model::Vector12 q_stance(robot_config.nominal_stance.data());
   Simulation sim(model, config, scenario.terrain, scenario.start, q_stance, metrics.seed);
-  StandController controller(model, config::StandUpConfig{}, q_stance, config.world.gravity_mps2);
+  StandController controller(model, controller_config.stand_up, q_stance, config.world.gravity_mps2);
 
+  // Lock-step: a whole number of physics steps per control cycle.
   const double dt = sim.world().dt();
-  const auto steps_per_cycle = static_cast<int>(std::lround(1.0 / (kControlRateHz * dt)));
-  if (steps_per_cycle < 1 || std::abs(steps_per_cycle * dt * kControlRateHz - 1.0) > 1e-9) {
+  const double control_rate_hz = controller_config.loops.wbc_rate_hz;
+  const auto steps_per_cycle = static_cast<int>(std::lround(1.0 / (control_rate_hz * dt)));
+  if (steps_per_cycle < 1 || std::abs(steps_per_cycle * dt * control_rate_hz - 1.0) > 1e-9) {
     throw std::runtime_error("sim.yaml: world.time_step_s = " + std::to_string(dt) +
-                             " does not divide the controller period 0.004 s");
+                             " does not divide the controller period 1 / loops.wbc_rate_hz = " +
+                             std::to_string(1.0 / control_rate_hz) + " s");
   }
-  const int telemetry_every = std::max(1, static_cast<int>(std::lround(kControlRateHz / options.telemetry_rate_hz)));
-  const auto cycles = static_cast<long>(std::llround(metrics.duration_s * kControlRateHz));
+  const long cycles_per_second = std::lround(control_rate_hz);
+  const int telemetry_every =
+      std::max(1, static_cast<int>(std::lround(control_rate_hz / options.telemetry_rate_hz)));
+  const auto cycles = static_cast<long>(std::llround(metrics.duration_s * control_rate_hz));
 
   SimHardware& hardware = sim.hardware();
   if (hardware.Init() != hal::TransitionStatus::kOk || hardware.Configure() != hal::TransitionStatus::kOk) {
@@ -317,7 +320,7 @@ RunMetrics RunScenario(const RunOptions& options, const std::atomic<bool>* stop,
                            terrain_truth.tilted_planks, terrain_truth.broken_blocks, max_tilt};
       telemetry.Write(frame);
     }
-    if (progress && (cycle + 1) % static_cast<long>(kControlRateHz) == 0) {
+    if (progress && (cycle + 1) % cycles_per_second == 0) {
       metrics.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
       metrics.telemetry_rows = telemetry.rows();
       progress(metrics);

@@ -31,8 +31,9 @@ struct RunOptions {
   std::filesystem::path out_dir = "out/run";   ///< created if missing
   std::optional<double> duration_s;            ///< the scenario's duration if empty; > 0
   std::string controller = "stand";            ///< the only one until the daemon's lands
-  std::filesystem::path config_dir = "config"; ///< aliengo.urdf, sim.yaml
-  double telemetry_rate_hz = 50.0;             ///< rows per simulated second, (0, control rate]
+  std::filesystem::path config_dir = "config"; ///< robot.yaml, controller.yaml, sim.yaml
+  double telemetry_rate_hz = 50.0;             ///< rows per simulated second, > 0; at most one
+                                               ///< row per control cycle
   bool truth_to_controller = false;            ///< hand the controller the ground truth too
   bool quiet = false;                          ///< no progress lines
 };
@@ -92,8 +93,8 @@ void WriteMetricsJson(const RunMetrics& metrics, const std::filesystem::path& pa
 /// Called about once per simulated second with the metrics so far (progress lines, tests).
 using ProgressFunction = std::function<void(const RunMetrics& so_far)>;
 
-/// Runs `options`: loads the scenario (config::ConfigError on a bad file), the robot and the sim
-/// config, runs until the goal, a fall (if the config stops on falls), the duration, or `stop`
+/// Runs `options`: loads the scenario, robot.yaml (its URDF and nominal stance), controller.yaml
+/// (loops.wbc_rate_hz, stand_up) and sim.yaml (config::ConfigError on a bad file), runs until the goal, a fall (if the config stops on falls), the duration, or `stop`
 /// becoming true (SIGINT), and writes metrics.json and telemetry.csv into options.out_dir
 /// whatever ended the run. Throws std::runtime_error (or config::ConfigError) when a file cannot
 /// be read or written.

@@ -33,6 +33,10 @@ surefoot_add_gtest(sim_stand_alloc_test
   SOURCES stand_controller_alloc_test.cc
   DEPS surefoot::sim
   LABELS sim)
+surefoot_add_gtest(sim_simulation_test
+  SOURCES simulation_test.cc
+  DEPS surefoot::sim
+  LABELS sim)
 surefoot_add_gtest(sim_runner_test
   SOURCES runner_test.cc
   DEPS surefoot::sim

@@ -162,7 +162,9 @@ TEST(RunnerTest, SameSeedWritesIdenticalTelemetryAndAnotherSeedDoesNot) {
 
 TEST(RunnerTest, TrunkBelowTheFallHeightEndsTheRunAsAFall) {
   const fs::path dir = TempDir("fall");
-  fs::copy_file(kConfig / "aliengo.urdf", dir / "aliengo.urdf");
+  for (const char* file : {"aliengo.urdf", "robot.yaml", "controller.yaml"}) {
+    fs::copy_file(kConfig / file, dir / file);
+  }
   std::ofstream(dir / "sim.yaml") << "evaluation:\n  fall_min_height_m: 0.5\n";  // above standing
   RunOptions options = FlatRun(dir / "out", 2.0, 1);
   options.config_dir = dir;
