@@ -7,9 +7,8 @@
 //
 //   build/release/bench/bench_sim --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
-#include <time.h>
-
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include "config/config_loader.h"
 #include "model/algorithms.h"
@@ -63,8 +62,8 @@ void RunPlanksStanding(benchmark::State& state, bool quick_step, double seconds)
     contacts = sim.world().num_contacts();
     benchmark::DoNotOptimize(sim.robot().truth().X_WB);
   }
-  state.counters["sim_s_per_s"] = benchmark::Counter(seconds * static_cast<double>(state.iterations()),
-                                                     benchmark::Counter::kIsRate);
+  state.counters["sim_s_per_s"] = benchmark::Counter(
+      seconds * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   // The same per second of this thread's CPU time: the figure on an idle core of a busy machine.
   state.counters["sim_s_per_cpu_s"] = seconds * static_cast<double>(state.iterations()) / cpu_s;
   state.counters["contacts"] = contacts;

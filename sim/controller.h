@@ -9,7 +9,7 @@
 #include <string_view>
 
 #include "hal/hardware.h"
-#include "sim/robot_sim.h"
+#include "sim/ground_truth.h"
 
 namespace surefoot::sim {
 

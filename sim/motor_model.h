@@ -15,12 +15,12 @@ namespace surefoot::sim {
 /// the available torque is the full limit up to `full_torque_speed_radps`, then falls linearly to
 /// zero at `no_load_speed_radps` (a DC motor's back-EMF line); braking gets the full limit.
 struct MotorParams {
-  double torque_limit_nm = 35.278;       ///< peak joint torque, > 0 (URDF effort)
-  double full_torque_speed_radps = 10.0; ///< >= 0, < no_load_speed_radps
-  double no_load_speed_radps = 30.0;     ///< > full_torque_speed_radps
-  double viscous_damping_nm_s = 0.1;     ///< joint damping b (tau -= b qd), >= 0
-  double coulomb_friction_nm = 0.3;      ///< dry friction, >= 0
-  double damping_kd_nm_s = 2.0;          ///< kd of the damping mode when the command's kd is 0, >= 0
+  double torque_limit_nm = 35.278;        ///< peak joint torque, > 0 (URDF effort)
+  double full_torque_speed_radps = 10.0;  ///< >= 0, < no_load_speed_radps
+  double no_load_speed_radps = 30.0;      ///< > full_torque_speed_radps
+  double viscous_damping_nm_s = 0.1;      ///< joint damping b (tau -= b qd), >= 0
+  double coulomb_friction_nm = 0.3;       ///< dry friction, >= 0
+  double damping_kd_nm_s = 2.0;  ///< kd of the damping mode when the command's kd is 0, >= 0
 };
 
 /// Throws std::invalid_argument naming `name`'s field, its value and the allowed range.

@@ -8,33 +8,18 @@
 /// ODE puts a body's frame at its centre of mass; here every ODE body has the link's orientation
 /// and sits at the link's CoM, and the link frame is recovered as X_WLink = X_WBody * (-p_BCm).
 ///
-/// The ground truth (RobotTruth) is for evaluation and telemetry only; the controller sees the
-/// robot through sim/sensors.h and hal::Hardware.
-
-#include <array>
+/// The ground truth (RobotTruth, sim/ground_truth.h) is for evaluation and telemetry only; the
+/// controller sees the robot through sim/sensors.h and hal::Hardware.
 
 #include <ode/ode.h>
 
+#include <array>
+
 #include "model/robot_model.h"
+#include "sim/ground_truth.h"
 #include "sim/world.h"
 
 namespace surefoot::sim {
-
-/// The simulated robot's true state after a step: a value. Frames as in model/robot_model.h.
-struct RobotTruth {
-  model::Isometry3 X_WB = model::Isometry3::Identity();  ///< trunk (base) frame in W
-  model::Vector3 v_WB = model::Vector3::Zero();   ///< velocity of the base origin, in W, m/s
-  model::Vector3 w_WB = model::Vector3::Zero();   ///< angular velocity of B, in W, rad/s
-  model::Vector3 a_WB = model::Vector3::Zero();   ///< acceleration of the base origin over the
-                                                  ///< last step, in W, m/s^2 (gravity excluded)
-  model::Vector12 q = model::Vector12::Zero();    ///< joint angles, rad (unwrapped)
-  model::Vector12 qd = model::Vector12::Zero();   ///< joint rates, rad/s
-  std::array<model::Vector3, model::kNumLegs> p_WF{};   ///< foot centres in W
-  std::array<model::Vector3, model::kNumLegs> f_WF{};   ///< contact force on each foot, in W, N
-  std::array<int, model::kNumLegs> foot_contacts{};     ///< contact points per foot
-  model::Vector3 f_WTrunk = model::Vector3::Zero();     ///< contact force on the trunk box, in W
-  int trunk_contacts = 0;
-};
 
 /// The robot in a World: an identity (non-copyable). The World must outlive it.
 class RobotSim {

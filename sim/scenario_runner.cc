@@ -36,8 +36,8 @@ std::string NeedValue(const std::vector<std::string>& args, std::size_t* i, cons
 double ParsePositive(const std::string& flag, const std::string& text) {
   double value = 0.0;
   const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (result.ec != std::errc() || result.ptr != text.data() + text.size() || !std::isfinite(value) ||
-      value <= 0.0) {
+  if (result.ec != std::errc() || result.ptr != text.data() + text.size() ||
+      !std::isfinite(value) || value <= 0.0) {
     throw UsageError(flag + " " + text + ": not a positive number");
   }
   return value;
@@ -47,10 +47,18 @@ std::string JsonString(const std::string& text) {
   std::string out = "\"";
   for (char c : text) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char buffer[8];
@@ -67,13 +75,12 @@ std::string JsonString(const std::string& text) {
 std::string JsonNumber(double value) {
   if (!std::isfinite(value)) return "null";
   char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, 9);
+  const auto result =
+      std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, 9);
   return std::string(buffer, result.ptr);
 }
 
-double TiltOf(const model::Matrix3& R_WB) {
-  return std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0));
-}
+double TiltOf(const model::Matrix3& R_WB) { return std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0)); }
 
 }  // namespace
 
@@ -91,7 +98,8 @@ std::string UsageText() {
          "  --out DIR             output folder, created if missing (default out/run)\n"
          "  --duration S          simulated seconds at most (default: the scenario's)\n"
          "  --controller NAME     stand: joint PD to the nominal stance, then hold (default)\n"
-         "  --config DIR          folder with robot.yaml, controller.yaml, sim.yaml (default config)\n"
+         "  --config DIR          folder with robot.yaml, controller.yaml, sim.yaml (default "
+         "config)\n"
          "  --telemetry-hz F      telemetry rows per simulated second, at most one per control\n"
          "                        cycle (default 50)\n"
          "  --truth-to-controller hand the controller the ground truth (debugging only)\n"
@@ -155,10 +163,14 @@ RunOptions ParseRunArguments(const std::vector<std::string>& args) {
 
 const char* ToString(Outcome outcome) {
   switch (outcome) {
-    case Outcome::kGoalReached: return "goal_reached";
-    case Outcome::kFell: return "fell";
-    case Outcome::kTimeOut: return "time_out";
-    case Outcome::kInterrupted: return "interrupted";
+    case Outcome::kGoalReached:
+      return "goal_reached";
+    case Outcome::kFell:
+      return "fell";
+    case Outcome::kTimeOut:
+      return "time_out";
+    case Outcome::kInterrupted:
+      return "interrupted";
   }
   return "unknown";
 }
@@ -187,7 +199,8 @@ void WriteMetricsJson(const RunMetrics& m, const std::filesystem::path& path) {
   json << "  \"feet_trapped\": " << m.trapped_feet.size() << ",\n";
   json << "  \"trapped_feet\": [";
   for (std::size_t i = 0; i < m.trapped_feet.size(); ++i) {
-    json << (i ? ", " : "") << "{\"leg\": " << JsonString(std::string(model::LegName(m.trapped_feet[i].leg)))
+    json << (i ? ", " : "")
+         << "{\"leg\": " << JsonString(std::string(model::LegName(m.trapped_feet[i].leg)))
          << ", \"time_s\": " << JsonNumber(m.trapped_feet[i].time_s) << "}";
   }
   json << "],\n";
@@ -199,11 +212,13 @@ void WriteMetricsJson(const RunMetrics& m, const std::filesystem::path& path) {
   }
   json << "],\n";
   json << "  \"missing_planks\": [";
-  for (std::size_t i = 0; i < m.missing_planks.size(); ++i) json << (i ? ", " : "") << m.missing_planks[i];
+  for (std::size_t i = 0; i < m.missing_planks.size(); ++i)
+    json << (i ? ", " : "") << m.missing_planks[i];
   json << "],\n";
   json << "  \"broken_blocks\": " << m.broken_blocks.size() << ",\n";
   json << "  \"broken_block_list\": [";
-  for (std::size_t i = 0; i < m.broken_blocks.size(); ++i) json << (i ? ", " : "") << m.broken_blocks[i];
+  for (std::size_t i = 0; i < m.broken_blocks.size(); ++i)
+    json << (i ? ", " : "") << m.broken_blocks[i];
   json << "],\n";
   json << "  \"moved_rocks\": " << m.moved_rocks << ",\n";
   json << "  \"max_rock_displacement_m\": " << JsonNumber(m.max_rock_displacement_m) << ",\n";
@@ -218,7 +233,8 @@ void WriteMetricsJson(const RunMetrics& m, const std::filesystem::path& path) {
 RunMetrics RunScenario(const RunOptions& options, const std::atomic<bool>* stop,
                        const ProgressFunction& progress) {
   const Scenario scenario = LoadScenario(options.scenario);
-  const config::RobotConfig robot_config = config::LoadRobotConfig(options.config_dir / "robot.yaml");
+  const config::RobotConfig robot_config =
+      config::LoadRobotConfig(options.config_dir / "robot.yaml");
   const config::ControllerConfig controller_config =
       config::LoadControllerConfig(options.config_dir / "controller.yaml");
   const SimConfig config = LoadSimConfig(options.config_dir / "sim.yaml");
@@ -228,12 +244,14 @@ RunMetrics RunScenario(const RunOptions& options, const std::atomic<bool>* stop,
   metrics.scenario = scenario.name;
   metrics.seed = options.seed.value_or(scenario.default_seed);
   metrics.controller = options.controller;
-  metrics.duration_s = options.duration_s.value_or(std::chrono::duration<double>(scenario.duration).count());
+  metrics.duration_s =
+      options.duration_s.value_or(std::chrono::duration<double>(scenario.duration).count());
   metrics.course_length_m = scenario.course_length;
 
   const model::Vector12 q_stance(robot_config.nominal_stance.data());
   Simulation sim(model, config, scenario.terrain, scenario.start, q_stance, metrics.seed);
-  StandController controller(model, controller_config.stand_up, q_stance, config.world.gravity_mps2);
+  StandController controller(model, controller_config.stand_up, q_stance,
+                             config.world.gravity_mps2);
 
   // Lock-step: a whole number of physics steps per control cycle.
   const double dt = sim.world().dt();
@@ -250,7 +268,8 @@ RunMetrics RunScenario(const RunOptions& options, const std::atomic<bool>* stop,
   const auto cycles = static_cast<long>(std::llround(metrics.duration_s * control_rate_hz));
 
   SimHardware& hardware = sim.hardware();
-  if (hardware.Init() != hal::TransitionStatus::kOk || hardware.Configure() != hal::TransitionStatus::kOk) {
+  if (hardware.Init() != hal::TransitionStatus::kOk ||
+      hardware.Configure() != hal::TransitionStatus::kOk) {
     throw std::runtime_error("sim hardware: " + hardware.last_error());
   }
   hal::RobotState state;
@@ -315,9 +334,16 @@ RunMetrics RunScenario(const RunOptions& options, const std::atomic<bool>* stop,
     was_fallen = fallen;
     if ((cycle + 1) % telemetry_every == 0) {
       double max_tilt = 0.0;
-      for (const PlankTruth& plank : terrain_truth.planks) max_tilt = std::max(max_tilt, plank.max_tilt);
-      TelemetryFrame frame{time_s, &truth, &state, &command, &hardware.motor_torques(),
-                           terrain_truth.tilted_planks, terrain_truth.broken_blocks, max_tilt};
+      for (const PlankTruth& plank : terrain_truth.planks)
+        max_tilt = std::max(max_tilt, plank.max_tilt);
+      TelemetryFrame frame{time_s,
+                           &truth,
+                           &state,
+                           &command,
+                           &hardware.motor_torques(),
+                           terrain_truth.tilted_planks,
+                           terrain_truth.broken_blocks,
+                           max_tilt};
       telemetry.Write(frame);
     }
     if (progress && (cycle + 1) % cycles_per_second == 0) {
@@ -341,7 +367,8 @@ RunMetrics RunScenario(const RunOptions& options, const std::atomic<bool>* stop,
   metrics.telemetry_rows = telemetry.rows();
   terrain.CalcTruth(&terrain_truth);
   for (const PlankTruth& plank : terrain_truth.planks) {
-    if (plank.tilted) metrics.tilted_planks.emplace_back(plank.index, plank.max_tilt * 180.0 / std::numbers::pi);
+    if (plank.tilted)
+      metrics.tilted_planks.emplace_back(plank.index, plank.max_tilt * 180.0 / std::numbers::pi);
   }
   metrics.missing_planks = terrain_truth.missing_planks;
   for (const BlockTruth& block : terrain_truth.blocks) {
@@ -383,10 +410,9 @@ int RunCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
     std::snprintf(line, sizeof(line),
                   "[%s seed %llu] t %.0f/%.0f s  x %.3f m (goal %.2f)  falls %d  tilted %zu  "
                   "trapped %zu  RTF %.1fx\n",
-                  m.scenario.c_str(), static_cast<unsigned long long>(m.seed), m.time_s, m.duration_s,
-                  m.final_x_m, m.course_length_m, m.falls,
-                  m.tilted_planks.size(), m.trapped_feet.size(),
-                  m.wall_time_s > 0.0 ? m.time_s / m.wall_time_s : 0.0);
+                  m.scenario.c_str(), static_cast<unsigned long long>(m.seed), m.time_s,
+                  m.duration_s, m.final_x_m, m.course_length_m, m.falls, m.tilted_planks.size(),
+                  m.trapped_feet.size(), m.wall_time_s > 0.0 ? m.time_s / m.wall_time_s : 0.0);
     err << line << std::flush;
   };
   RunMetrics metrics;

@@ -26,16 +26,16 @@ namespace surefoot::sim {
 
 /// What `surefoot-sim run` was asked to do: a value.
 struct RunOptions {
-  std::filesystem::path scenario;              ///< config/scenarios/*.yaml
-  std::optional<std::uint64_t> seed;           ///< the scenario's default seed if empty
-  std::filesystem::path out_dir = "out/run";   ///< created if missing
-  std::optional<double> duration_s;            ///< the scenario's duration if empty; > 0
-  std::string controller = "stand";            ///< the only one until the daemon's lands
-  std::filesystem::path config_dir = "config"; ///< robot.yaml, controller.yaml, sim.yaml
-  double telemetry_rate_hz = 50.0;             ///< rows per simulated second, > 0; at most one
-                                               ///< row per control cycle
-  bool truth_to_controller = false;            ///< hand the controller the ground truth too
-  bool quiet = false;                          ///< no progress lines
+  std::filesystem::path scenario;               ///< config/scenarios/*.yaml
+  std::optional<std::uint64_t> seed;            ///< the scenario's default seed if empty
+  std::filesystem::path out_dir = "out/run";    ///< created if missing
+  std::optional<double> duration_s;             ///< the scenario's duration if empty; > 0
+  std::string controller = "stand";             ///< the only one until the daemon's lands
+  std::filesystem::path config_dir = "config";  ///< robot.yaml, controller.yaml, sim.yaml
+  double telemetry_rate_hz = 50.0;              ///< rows per simulated second, > 0; at most one
+                                                ///< row per control cycle
+  bool truth_to_controller = false;             ///< hand the controller the ground truth too
+  bool quiet = false;                           ///< no progress lines
 };
 
 /// Bad command-line arguments (exit code 2); what() says which and why.
@@ -66,23 +66,23 @@ struct RunMetrics {
   std::uint64_t seed = 0;
   std::string controller;
   Outcome outcome = Outcome::kTimeOut;
-  double time_s = 0.0;           ///< simulated time run
-  double duration_s = 0.0;       ///< simulated time allowed
+  double time_s = 0.0;      ///< simulated time run
+  double duration_s = 0.0;  ///< simulated time allowed
   double wall_time_s = 0.0;
   double start_x_m = 0.0;
   double final_x_m = 0.0;
   double distance_m = 0.0;       ///< final_x - start_x, along the course (x of W)
   double course_length_m = 0.0;  ///< goal: base x >= this
   int falls = 0;
-  double fall_time_s = -1.0;     ///< first fall, -1 if none
-  std::string fall_reason;       ///< "height" or "tilt", empty if none
+  double fall_time_s = -1.0;       ///< first fall, -1 if none
+  std::string fall_reason;         ///< "height" or "tilt", empty if none
   double min_base_height_m = 0.0;  ///< over the terrain's nominal height
   double max_tilt_deg = 0.0;
   std::vector<TrappedFoot> trapped_feet;
   std::vector<std::pair<int, double>> tilted_planks;  ///< (plank index, max tilt deg)
   std::vector<int> missing_planks;
   std::vector<int> broken_blocks;
-  int moved_rocks = 0;           ///< rocks displaced more than 2 cm
+  int moved_rocks = 0;  ///< rocks displaced more than 2 cm
   double max_rock_displacement_m = 0.0;
   int telemetry_rows = 0;
 };
@@ -94,10 +94,10 @@ void WriteMetricsJson(const RunMetrics& metrics, const std::filesystem::path& pa
 using ProgressFunction = std::function<void(const RunMetrics& so_far)>;
 
 /// Runs `options`: loads the scenario, robot.yaml (its URDF and nominal stance), controller.yaml
-/// (loops.wbc_rate_hz, stand_up) and sim.yaml (config::ConfigError on a bad file), runs until the goal, a fall (if the config stops on falls), the duration, or `stop`
-/// becoming true (SIGINT), and writes metrics.json and telemetry.csv into options.out_dir
-/// whatever ended the run. Throws std::runtime_error (or config::ConfigError) when a file cannot
-/// be read or written.
+/// (loops.wbc_rate_hz, stand_up) and sim.yaml (config::ConfigError on a bad file), runs until the
+/// goal, a fall (if the config stops on falls), the duration, or `stop` becoming true (SIGINT), and
+/// writes metrics.json and telemetry.csv into options.out_dir whatever ended the run. Throws
+/// std::runtime_error (or config::ConfigError) when a file cannot be read or written.
 RunMetrics RunScenario(const RunOptions& options, const std::atomic<bool>* stop,
                        const ProgressFunction& progress);
 

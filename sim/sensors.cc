@@ -1,11 +1,10 @@
 #include "sim/sensors.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-
-#include <Eigen/Geometry>
 
 namespace surefoot::sim {
 namespace {
@@ -26,10 +25,12 @@ bool Positive(double x) { return std::isfinite(x) && x > 0.0; }
 
 void Validate(const SensorConfig& c) {
   Require(Positive(c.position_range_rad), "position_range_rad", c.position_range_rad, "> 0");
-  Require(c.position_bits >= 2 && c.position_bits <= 32, "position_bits", c.position_bits, "2 .. 32");
+  Require(c.position_bits >= 2 && c.position_bits <= 32, "position_bits", c.position_bits,
+          "2 .. 32");
   Require(NonNegative(c.position_noise_rad), "position_noise_rad", c.position_noise_rad, ">= 0");
   Require(Positive(c.velocity_range_radps), "velocity_range_radps", c.velocity_range_radps, "> 0");
-  Require(c.velocity_bits >= 2 && c.velocity_bits <= 32, "velocity_bits", c.velocity_bits, "2 .. 32");
+  Require(c.velocity_bits >= 2 && c.velocity_bits <= 32, "velocity_bits", c.velocity_bits,
+          "2 .. 32");
   Require(NonNegative(c.velocity_noise_radps), "velocity_noise_radps", c.velocity_noise_radps,
           ">= 0");
   Require(Positive(c.torque_range_nm), "torque_range_nm", c.torque_range_nm, "> 0");
@@ -87,7 +88,8 @@ void SensorModel::Sample(const RobotTruth& truth, const model::Vector12& motor_t
                             Noise(config_.orientation_noise_rad),
                             Noise(config_.orientation_noise_rad));
   Eigen::Quaterniond q_WB(R_WB);
-  if (tilt.norm() > 0.0) q_WB = q_WB * Eigen::Quaterniond(Eigen::AngleAxisd(tilt.norm(), tilt.normalized()));
+  if (tilt.norm() > 0.0)
+    q_WB = q_WB * Eigen::Quaterniond(Eigen::AngleAxisd(tilt.norm(), tilt.normalized()));
   q_WB.normalize();
   const model::Vector3 w_B = R_WB.transpose() * truth.w_WB;
   // Specific force: what an accelerometer at rest reads is +g upwards.

@@ -12,7 +12,7 @@
 
 #include "hal/hardware.h"
 #include "model/robot_model.h"
-#include "sim/robot_sim.h"
+#include "sim/ground_truth.h"
 
 namespace surefoot::sim {
 
@@ -21,25 +21,25 @@ namespace surefoot::sim {
 struct SensorConfig {
   // Joint side, as the MIT protocol reports it: an unsigned field of `bits` bits spanning `range`
   // symmetric about zero (16-bit position over 25 rad: 3.8e-4 rad a count).
-  double position_range_rad = 25.0;      ///< > 0
-  int position_bits = 16;                ///< 2 .. 32
-  double position_noise_rad = 2e-4;      ///< >= 0
-  double velocity_range_radps = 130.0;   ///< > 0 (±65 rad/s)
-  int velocity_bits = 12;                ///< 2 .. 32
-  double velocity_noise_radps = 0.02;    ///< >= 0
-  double torque_range_nm = 90.0;         ///< > 0 (±45 N m covers the calf's 44.4)
-  int torque_bits = 12;                  ///< 2 .. 32
-  double torque_noise_nm = 0.1;          ///< >= 0, on the motor (current-based) torque
+  double position_range_rad = 25.0;     ///< > 0
+  int position_bits = 16;               ///< 2 .. 32
+  double position_noise_rad = 2e-4;     ///< >= 0
+  double velocity_range_radps = 130.0;  ///< > 0 (±65 rad/s)
+  int velocity_bits = 12;               ///< 2 .. 32
+  double velocity_noise_radps = 0.02;   ///< >= 0
+  double torque_range_nm = 90.0;        ///< > 0 (±45 N m covers the calf's 44.4)
+  int torque_bits = 12;                 ///< 2 .. 32
+  double torque_noise_nm = 0.1;         ///< >= 0, on the motor (current-based) torque
   // Motor temperature: first order towards ambient + rise * tau^2.
   double ambient_temperature_c = 25.0;
-  double temperature_rise_c_per_nm2 = 0.02;   ///< >= 0, steady-state rise per (N m)^2
-  double temperature_time_constant_s = 120.0; ///< > 0
+  double temperature_rise_c_per_nm2 = 0.02;    ///< >= 0, steady-state rise per (N m)^2
+  double temperature_time_constant_s = 120.0;  ///< > 0
   // IMU at the trunk origin, axes aligned with B.
-  double orientation_noise_rad = 1e-3;   ///< >= 0, small random rotation of the reported attitude
-  double gyro_noise_radps = 3e-3;        ///< >= 0
-  double gyro_bias_radps = 5e-3;         ///< >= 0, std of the constant bias drawn per run and axis
-  double accel_noise_mps2 = 0.05;        ///< >= 0
-  double accel_bias_mps2 = 0.05;         ///< >= 0, std of the constant bias drawn per run and axis
+  double orientation_noise_rad = 1e-3;  ///< >= 0, small random rotation of the reported attitude
+  double gyro_noise_radps = 3e-3;       ///< >= 0
+  double gyro_bias_radps = 5e-3;        ///< >= 0, std of the constant bias drawn per run and axis
+  double accel_noise_mps2 = 0.05;       ///< >= 0
+  double accel_bias_mps2 = 0.05;        ///< >= 0, std of the constant bias drawn per run and axis
 };
 
 /// Throws std::invalid_argument naming the field, its value and the allowed range.

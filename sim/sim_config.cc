@@ -31,19 +31,22 @@ void ReadWorld(const YamlMap& map, WorldConfig* world) {
   world->gravity_mps2 = map.GetDouble("gravity_mps2", {0.0, 20.0}, world->gravity_mps2);
   world->max_contacts_per_pair =
       map.GetInt("max_contacts_per_pair", 1, 64, world->max_contacts_per_pair);
-  if (std::optional<YamlMap> contact = map.FindMap("foot_contact")) ReadContact(*contact, &world->contact);
+  if (std::optional<YamlMap> contact = map.FindMap("foot_contact"))
+    ReadContact(*contact, &world->contact);
 }
 
 void ReadMotor(const YamlMap& map, MotorParams* motor, std::optional<double>* torque_limit) {
   if (map.Has("torque_limit_nm")) {
-    *torque_limit = map.GetDouble("torque_limit_nm", {.min = 0.0, .max = 1000.0, .min_exclusive = true});
+    *torque_limit =
+        map.GetDouble("torque_limit_nm", {.min = 0.0, .max = 1000.0, .min_exclusive = true});
   }
   motor->no_load_speed_radps =
       map.GetDouble("no_load_speed_radps", {.min = 0.0, .max = 1000.0, .min_exclusive = true},
                     motor->no_load_speed_radps);
-  motor->full_torque_speed_radps = map.GetDouble(
-      "full_torque_speed_radps", {.min = 0.0, .max = motor->no_load_speed_radps, .max_exclusive = true},
-      motor->full_torque_speed_radps);
+  motor->full_torque_speed_radps =
+      map.GetDouble("full_torque_speed_radps",
+                    {.min = 0.0, .max = motor->no_load_speed_radps, .max_exclusive = true},
+                    motor->full_torque_speed_radps);
   motor->viscous_damping_nm_s =
       map.GetDouble("viscous_damping_nm_s", {0.0, 100.0}, motor->viscous_damping_nm_s);
   motor->coulomb_friction_nm =
@@ -52,19 +55,30 @@ void ReadMotor(const YamlMap& map, MotorParams* motor, std::optional<double>* to
 }
 
 void ReadSensors(const YamlMap& map, SensorConfig* s) {
-  s->position_range_rad = map.GetDouble("position_range_rad", {.min = 0.0, .max = 1000.0, .min_exclusive = true}, s->position_range_rad);
+  s->position_range_rad =
+      map.GetDouble("position_range_rad", {.min = 0.0, .max = 1000.0, .min_exclusive = true},
+                    s->position_range_rad);
   s->position_bits = map.GetInt("position_bits", 2, 32, s->position_bits);
   s->position_noise_rad = map.GetDouble("position_noise_rad", {0.0, 1.0}, s->position_noise_rad);
-  s->velocity_range_radps = map.GetDouble("velocity_range_radps", {.min = 0.0, .max = 10000.0, .min_exclusive = true}, s->velocity_range_radps);
+  s->velocity_range_radps =
+      map.GetDouble("velocity_range_radps", {.min = 0.0, .max = 10000.0, .min_exclusive = true},
+                    s->velocity_range_radps);
   s->velocity_bits = map.GetInt("velocity_bits", 2, 32, s->velocity_bits);
-  s->velocity_noise_radps = map.GetDouble("velocity_noise_radps", {0.0, 10.0}, s->velocity_noise_radps);
-  s->torque_range_nm = map.GetDouble("torque_range_nm", {.min = 0.0, .max = 10000.0, .min_exclusive = true}, s->torque_range_nm);
+  s->velocity_noise_radps =
+      map.GetDouble("velocity_noise_radps", {0.0, 10.0}, s->velocity_noise_radps);
+  s->torque_range_nm = map.GetDouble(
+      "torque_range_nm", {.min = 0.0, .max = 10000.0, .min_exclusive = true}, s->torque_range_nm);
   s->torque_bits = map.GetInt("torque_bits", 2, 32, s->torque_bits);
   s->torque_noise_nm = map.GetDouble("torque_noise_nm", {0.0, 100.0}, s->torque_noise_nm);
-  s->ambient_temperature_c = map.GetDouble("ambient_temperature_c", {-40.0, 80.0}, s->ambient_temperature_c);
-  s->temperature_rise_c_per_nm2 = map.GetDouble("temperature_rise_c_per_nm2", {0.0, 10.0}, s->temperature_rise_c_per_nm2);
-  s->temperature_time_constant_s = map.GetDouble("temperature_time_constant_s", {.min = 0.0, .max = 1e5, .min_exclusive = true}, s->temperature_time_constant_s);
-  s->orientation_noise_rad = map.GetDouble("orientation_noise_rad", {0.0, 1.0}, s->orientation_noise_rad);
+  s->ambient_temperature_c =
+      map.GetDouble("ambient_temperature_c", {-40.0, 80.0}, s->ambient_temperature_c);
+  s->temperature_rise_c_per_nm2 =
+      map.GetDouble("temperature_rise_c_per_nm2", {0.0, 10.0}, s->temperature_rise_c_per_nm2);
+  s->temperature_time_constant_s =
+      map.GetDouble("temperature_time_constant_s", {.min = 0.0, .max = 1e5, .min_exclusive = true},
+                    s->temperature_time_constant_s);
+  s->orientation_noise_rad =
+      map.GetDouble("orientation_noise_rad", {0.0, 1.0}, s->orientation_noise_rad);
   s->gyro_noise_radps = map.GetDouble("gyro_noise_radps", {0.0, 10.0}, s->gyro_noise_radps);
   s->gyro_bias_radps = map.GetDouble("gyro_bias_radps", {0.0, 10.0}, s->gyro_bias_radps);
   s->accel_noise_mps2 = map.GetDouble("accel_noise_mps2", {0.0, 100.0}, s->accel_noise_mps2);
@@ -82,7 +96,8 @@ SimConfig Read(const YamlMap& root) {
       }
     }
   }
-  if (std::optional<YamlMap> sensors = root.FindMap("sensors")) ReadSensors(*sensors, &config.sensors);
+  if (std::optional<YamlMap> sensors = root.FindMap("sensors"))
+    ReadSensors(*sensors, &config.sensors);
   if (std::optional<YamlMap> hardware = root.FindMap("hardware")) {
     config.activate_kp_nm_per_rad =
         hardware->GetDouble("activate_kp_nm_per_rad", {0.0, 500.0}, config.activate_kp_nm_per_rad);
@@ -93,8 +108,11 @@ SimConfig Read(const YamlMap& root) {
   }
   if (std::optional<YamlMap> evaluation = root.FindMap("evaluation")) {
     EvaluationConfig& e = config.evaluation;
-    e.fall_min_height_m = evaluation->GetDouble("fall_min_height_m", {0.0, 2.0}, e.fall_min_height_m);
-    e.fall_max_tilt_deg = evaluation->GetDouble("fall_max_tilt_deg", {.min = 0.0, .max = 180.0, .min_exclusive = true}, e.fall_max_tilt_deg);
+    e.fall_min_height_m =
+        evaluation->GetDouble("fall_min_height_m", {0.0, 2.0}, e.fall_min_height_m);
+    e.fall_max_tilt_deg = evaluation->GetDouble("fall_max_tilt_deg",
+                                                {.min = 0.0, .max = 180.0, .min_exclusive = true},
+                                                e.fall_max_tilt_deg);
     e.stop_on_fall = evaluation->GetBool("stop_on_fall", e.stop_on_fall);
   }
   root.Finish();
@@ -116,7 +134,9 @@ SimConfig DefaultSimConfig() {
   return config;
 }
 
-SimConfig LoadSimConfig(const std::filesystem::path& path) { return Read(config::LoadYamlFile(path)); }
+SimConfig LoadSimConfig(const std::filesystem::path& path) {
+  return Read(config::LoadYamlFile(path));
+}
 
 SimConfig ParseSimConfig(std::string_view yaml, const std::string& source) {
   return Read(config::ParseYaml(yaml, source));

@@ -21,9 +21,9 @@ namespace surefoot::sim {
 
 /// How a run is judged (metrics.json): a value.
 struct EvaluationConfig {
-  double fall_min_height_m = 0.15;   ///< trunk origin below this above the nominal terrain: fallen
-  double fall_max_tilt_deg = 60.0;   ///< trunk z axis further than this from vertical: fallen
-  bool stop_on_fall = true;          ///< end the run at the first fall
+  double fall_min_height_m = 0.15;  ///< trunk origin below this above the nominal terrain: fallen
+  double fall_max_tilt_deg = 60.0;  ///< trunk z axis further than this from vertical: fallen
+  bool stop_on_fall = true;         ///< end the run at the first fall
 };
 
 /// Everything config/sim.yaml holds: a value.

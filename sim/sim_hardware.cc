@@ -42,13 +42,15 @@ hal::TransitionStatus SimHardware::Fail(std::string message) {
 }
 
 hal::TransitionStatus SimHardware::Init() {
-  if (lifecycle_ != hal::Lifecycle::kUnconfigured) return Fail("Init: hardware is already configured");
+  if (lifecycle_ != hal::Lifecycle::kUnconfigured)
+    return Fail("Init: hardware is already configured");
   try {
     for (int j = 0; j < model::kNumJoints; ++j) {
       Validate(config_.motors[static_cast<std::size_t>(j)],
                std::string(model::JointName(j)).c_str());
     }
-    if (!(config_.activate_kp_nm_per_rad >= 0.0) || !std::isfinite(config_.activate_kp_nm_per_rad)) {
+    if (!(config_.activate_kp_nm_per_rad >= 0.0) ||
+        !std::isfinite(config_.activate_kp_nm_per_rad)) {
       throw std::invalid_argument("sim hardware: activate_kp_nm_per_rad = " +
                                   std::to_string(config_.activate_kp_nm_per_rad) +
                                   " is out of range (allowed >= 0)");
@@ -61,7 +63,8 @@ hal::TransitionStatus SimHardware::Init() {
     return Fail(std::string("Init: ") + error.what());
   }
   for (int j = 0; j < model::kNumJoints; ++j) {
-    robot_->SetJointCoulombFriction(j, config_.motors[static_cast<std::size_t>(j)].coulomb_friction_nm);
+    robot_->SetJointCoulombFriction(
+        j, config_.motors[static_cast<std::size_t>(j)].coulomb_friction_nm);
   }
   temperature_.setConstant(config_.sensors.ambient_temperature_c);
   initialised_ = true;
@@ -71,7 +74,8 @@ hal::TransitionStatus SimHardware::Init() {
 
 hal::TransitionStatus SimHardware::Configure() {
   if (!initialised_) return Fail("Configure: Init has not succeeded");
-  if (lifecycle_ == hal::Lifecycle::kActive) return Fail("Configure: hardware is active (Deactivate first)");
+  if (lifecycle_ == hal::Lifecycle::kActive)
+    return Fail("Configure: hardware is active (Deactivate first)");
   lifecycle_ = hal::Lifecycle::kInactive;
   return hal::TransitionStatus::kOk;
 }
@@ -87,9 +91,9 @@ hal::TransitionStatus SimHardware::Activate() {
   latched_.stamp = world_->time();
   for (int j = 0; j < model::kNumJoints; ++j) {
     const auto k = static_cast<std::size_t>(j);
-    latched_.joints[k] = hal::JointCommand{hal::CommandMode::kPd, measured.joints[k].position, 0.0,
-                                           config_.activate_kp_nm_per_rad,
-                                           config_.motors[k].damping_kd_nm_s, 0.0};
+    latched_.joints[k] =
+        hal::JointCommand{hal::CommandMode::kPd,          measured.joints[k].position,       0.0,
+                          config_.activate_kp_nm_per_rad, config_.motors[k].damping_kd_nm_s, 0.0};
   }
   off_at_ = std::chrono::nanoseconds(-1);
   lifecycle_ = hal::Lifecycle::kActive;
@@ -160,8 +164,9 @@ void SimHardware::PreStep(double dt) {
     const MotorParams& params = config_.motors[k];
     motor_torque_[j] = CalcMotorTorque(params, latched_.joints[k], truth.q[j], truth.qd[j]);
     joint_torque[j] = CalcJointTorque(params, motor_torque_[j], truth.qd[j]);
-    const double target = config_.sensors.ambient_temperature_c +
-                          config_.sensors.temperature_rise_c_per_nm2 * motor_torque_[j] * motor_torque_[j];
+    const double target =
+        config_.sensors.ambient_temperature_c +
+        config_.sensors.temperature_rise_c_per_nm2 * motor_torque_[j] * motor_torque_[j];
     temperature_[j] += decay * (target - temperature_[j]);
   }
   robot_->AddJointTorques(joint_torque);

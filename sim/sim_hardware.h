@@ -33,9 +33,9 @@ namespace surefoot::sim {
 struct SimHardwareConfig {
   std::array<MotorParams, model::kNumJoints> motors{};  ///< per joint, Surefoot order
   SensorConfig sensors;
-  double activate_kp_nm_per_rad = 0.0;   ///< kp latched by Activate, >= 0
+  double activate_kp_nm_per_rad = 0.0;  ///< kp latched by Activate, >= 0
   std::chrono::nanoseconds deactivate_damping{std::chrono::milliseconds(500)};  ///< >= 0
-  double max_temperature_c = 90.0;       ///< above this a joint reports kOverTemperature
+  double max_temperature_c = 90.0;  ///< above this a joint reports kOverTemperature
 };
 
 /// The simulated hardware: an identity (non-copyable). `world` and `robot` must outlive it.

@@ -1,11 +1,10 @@
 #include "sim/stand_controller.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-
-#include <Eigen/Dense>
 
 #include "model/algorithms.h"
 
@@ -37,12 +36,12 @@ model::Vector12 CalcStandingGravityTorques(const model::RobotModel& model, const
   }
   // Equilibrium at rest: h = S^T tau + J^T f. The base rows fix f up to internal forces.
   const Eigen::Matrix<double, 6, 12> A = J.leftCols<6>().transpose();
-  const model::Vector12 f =
-      A.transpose() * (A * A.transpose()).ldlt().solve(h.head<6>());
+  const model::Vector12 f = A.transpose() * (A * A.transpose()).ldlt().solve(h.head<6>());
   return h.tail<12>() - J.rightCols<12>().transpose() * f;
 }
 
-StandController::StandController(const model::RobotModel& model, const config::StandUpConfig& config,
+StandController::StandController(const model::RobotModel& model,
+                                 const config::StandUpConfig& config,
                                  const model::Vector12& q_nominal, double gravity_mps2)
     : config_(config), q_nominal_(q_nominal) {
   Require(std::isfinite(config_.duration_s) && config_.duration_s > 0.0, "duration_s",

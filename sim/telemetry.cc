@@ -1,5 +1,6 @@
 #include "sim/telemetry.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -7,20 +8,20 @@
 #include <stdexcept>
 #include <system_error>
 
-#include <Eigen/Geometry>
-
 namespace surefoot::sim {
 namespace {
 
-constexpr int kDigits = 8;  // significant digits: 0.1 mm at 1 km, 1 us at 100 s
+// Significant digits of a value (1 um in metres, 1e-4 N m at 10 N m); time gets microseconds.
+constexpr int kDigits = 6;
+constexpr int kTimeDecimals = 6;
 
 }  // namespace
 
 std::vector<std::string> TelemetryColumns() {
-  std::vector<std::string> names = {"time",    "base_x",  "base_y",  "base_z",  "base_roll",
+  std::vector<std::string> names = {"time",       "base_x",   "base_y",  "base_z",  "base_roll",
                                     "base_pitch", "base_yaw", "base_qw", "base_qx", "base_qy",
-                                    "base_qz", "base_vx", "base_vy", "base_vz", "base_wx",
-                                    "base_wy", "base_wz"};
+                                    "base_qz",    "base_vx",  "base_vy", "base_vz", "base_wx",
+                                    "base_wy",    "base_wz"};
   const char* per_joint[] = {"q", "q_meas", "qd", "qd_meas", "tau", "q_cmd"};
   for (const char* prefix : per_joint) {
     for (int j = 0; j < model::kNumJoints; ++j) {
@@ -33,7 +34,9 @@ std::vector<std::string> TelemetryColumns() {
       names.push_back("foot_" + std::string(model::LegName(leg)) + "_" + suffix);
     }
   }
-  names.insert(names.end(), {"imu_accel_z", "tilted_planks", "broken_blocks", "max_plank_tilt_deg"});
+  names.insert(names.end(),
+               {"imu_gyro_x", "imu_gyro_y", "imu_gyro_z", "imu_accel_x", "imu_accel_y",
+                "imu_accel_z", "tilted_planks", "broken_blocks", "max_plank_tilt_deg"});
   return names;
 }
 
@@ -64,13 +67,20 @@ void TelemetryWriter::Put(double value) {
   line_.append(buffer, result.ptr);
 }
 
+void TelemetryWriter::PutTime(double time_s) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), time_s,
+                                    std::chars_format::fixed, kTimeDecimals);
+  line_.append(buffer, result.ptr);
+}
+
 void TelemetryWriter::Write(const TelemetryFrame& frame) {
   const RobotTruth& truth = *frame.truth;
   const hal::RobotState& measured = *frame.measured;
   const model::Matrix3& R = truth.X_WB.linear();
   const Eigen::Quaterniond quat(R);
   line_.clear();
-  Put(frame.time_s);
+  PutTime(frame.time_s);
   for (int i = 0; i < 3; ++i) Put(truth.X_WB.translation()[i]);
   Put(std::atan2(R(2, 1), R(2, 2)));
   Put(std::asin(std::clamp(-R(2, 0), -1.0, 1.0)));
@@ -92,7 +102,8 @@ void TelemetryWriter::Write(const TelemetryFrame& frame) {
     for (int i = 0; i < 3; ++i) Put(truth.f_WF[k][i]);
     for (int i = 0; i < 3; ++i) Put(truth.p_WF[k][i]);
   }
-  Put(measured.imu.accel_B[2]);
+  for (double w : measured.imu.gyro_B) Put(w);
+  for (double a : measured.imu.accel_B) Put(a);
   Put(frame.tilted_planks);
   Put(frame.broken_blocks);
   Put(frame.max_plank_tilt_rad * 180.0 / std::numbers::pi);

@@ -13,25 +13,26 @@
 
 #include "hal/hardware.h"
 #include "model/robot_model.h"
-#include "sim/robot_sim.h"
+#include "sim/ground_truth.h"
 
 namespace surefoot::sim {
 
 /// What one telemetry row shows: a value that points at the run's current state.
 struct TelemetryFrame {
   double time_s = 0.0;
-  const RobotTruth* truth = nullptr;            ///< ground truth
-  const hal::RobotState* measured = nullptr;    ///< what the controller read
-  const hal::RobotCommand* command = nullptr;   ///< what it wrote
+  const RobotTruth* truth = nullptr;              ///< ground truth
+  const hal::RobotState* measured = nullptr;      ///< what the controller read
+  const hal::RobotCommand* command = nullptr;     ///< what it wrote
   const model::Vector12* motor_torque = nullptr;  ///< N m, executed by the motors
-  int tilted_planks = 0;                        ///< terrain truth, counts so far
+  int tilted_planks = 0;                          ///< terrain truth, counts so far
   int broken_blocks = 0;
   double max_plank_tilt_rad = 0.0;
 };
 
 /// The column names, in order: time, base pose (x y z in W, roll pitch yaw, quaternion), base
 /// twist (linear and angular, in W), per joint true and measured angle, rate, motor torque and
-/// commanded angle, per foot contact force (W) and position (W), terrain counts.
+/// commanded angle, per foot contact force (W) and position (W), the IMU's gyro and
+/// accelerometer (B), terrain counts.
 std::vector<std::string> TelemetryColumns();
 
 /// Writes the CSV: an identity (non-copyable; owns the file).
@@ -51,7 +52,8 @@ class TelemetryWriter {
   int columns() const { return columns_; }
 
  private:
-  void Put(double value);
+  void Put(double value);       // kDigits significant digits
+  void PutTime(double time_s);  // microseconds, fixed point
 
   std::filesystem::path path_;
   std::ofstream out_;

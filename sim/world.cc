@@ -1,8 +1,8 @@
 #include "sim/world.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -27,8 +27,8 @@ template <typename T>
 void Require(bool ok, const char* field, T value, const char* range) {
   if (ok) return;
   std::ostringstream message;
-  message << "sim world config: " << field << " = " << value << " is out of range (allowed " << range
-          << ")";
+  message << "sim world config: " << field << " = " << value << " is out of range (allowed "
+          << range << ")";
   throw std::invalid_argument(message.str());
 }
 
@@ -57,8 +57,9 @@ void Validate(const WorldConfig& config) {
           config.contact.friction, "0 .. 10");
   Require(config.contact.stiffness_n_per_m > 0.0 && std::isfinite(config.contact.stiffness_n_per_m),
           "contact.stiffness_n_per_m", config.contact.stiffness_n_per_m, "> 0, finite");
-  Require(config.contact.damping_n_s_per_m >= 0.0 && std::isfinite(config.contact.damping_n_s_per_m),
-          "contact.damping_n_s_per_m", config.contact.damping_n_s_per_m, ">= 0, finite");
+  Require(
+      config.contact.damping_n_s_per_m >= 0.0 && std::isfinite(config.contact.damping_n_s_per_m),
+      "contact.damping_n_s_per_m", config.contact.damping_n_s_per_m, ">= 0, finite");
   Require(config.max_contacts_per_pair >= 1 && config.max_contacts_per_pair <= 64,
           "max_contacts_per_pair", config.max_contacts_per_pair, "1 .. 64");
 }
@@ -92,7 +93,9 @@ World::~World() {
   dWorldDestroy(world_);
 }
 
-void World::SetSurfaceFunction(SurfaceFunction function) { surface_function_ = std::move(function); }
+void World::SetSurfaceFunction(SurfaceFunction function) {
+  surface_function_ = std::move(function);
+}
 int World::AddPreStepHook(StepHook hook) {
   pre_step_.emplace_back(next_hook_id_, std::move(hook));
   return next_hook_id_++;
@@ -156,8 +159,8 @@ void World::Collide(dGeomID o1, dGeomID o2) {
   if (b1 == nullptr && b2 == nullptr) return;
   if (b1 != nullptr && b2 != nullptr && dAreConnectedExcluding(b1, b2, dJointTypeContact)) return;
 
-  const int n = dCollide(o1, o2, config_.max_contacts_per_pair, &contact_buffer_[0].geom,
-                         sizeof(dContact));
+  const int n =
+      dCollide(o1, o2, config_.max_contacts_per_pair, &contact_buffer_[0].geom, sizeof(dContact));
   if (n <= 0) return;
   const bool robot_pair = robot1 || robot2;
   dSurfaceParameters surface = robot_pair ? robot_surface_ : terrain_surface_;
@@ -191,7 +194,8 @@ void World::Step() {
   const int top_level = dSpaceGetNumGeoms(space_);
   for (int i = 0; i < top_level; ++i) {
     dGeomID geom = dSpaceGetGeom(space_, i);
-    if (dGeomIsSpace(geom)) dSpaceCollide(reinterpret_cast<dSpaceID>(geom), this, &World::NearCallback);
+    if (dGeomIsSpace(geom))
+      dSpaceCollide(reinterpret_cast<dSpaceID>(geom), this, &World::NearCallback);
   }
   if (config_.quick_step) {
     dWorldQuickStep(world_, dt_);

@@ -3,29 +3,30 @@
 /// The ODE world every simulated part lives in: one dWorld (double precision), one collision space,
 /// the contact joint group and the near callback, stepped at a fixed rate (1 kHz by default).
 ///
-/// Who owns what: the World owns the dWorld, the dSpace and the contacts. The robot (sim/robot_sim.h)
-/// and the terrain (sim/terrain.h) create their bodies and geoms inside it and must be destroyed
-/// before it (destroying the space destroys every geom left in it).
+/// Who owns what: the World owns the dWorld, the dSpace and the contacts. The robot
+/// (sim/robot_sim.h) and the terrain (sim/terrain.h) create their bodies and geoms inside it and
+/// must be destroyed before it (destroying the space destroys every geom left in it).
 ///
 /// Collisions: geoms whose category bits are kRobotCategory belong to the robot and never
 /// collide with one another (no self-collision); every other geom is terrain. Bodies joined by a
-/// non-contact joint (a plank on its hinge) do not collide either. Contacts are soft (ERP/CFM from a
-/// stiffness and a damping) with Coulomb friction (dContactApprox1: the friction pyramid scaled by
-/// the normal force). The terrain may give each of its geoms its own surface (SetSurfaceFunction).
+/// non-contact joint (a plank on its hinge) do not collide either. Contacts are soft (ERP/CFM from
+/// a stiffness and a damping) with Coulomb friction (dContactApprox1: the friction pyramid scaled
+/// by the normal force). The terrain may give each of its geoms its own surface
+/// (SetSurfaceFunction).
 ///
 /// Determinism: dWorldQuickStep reorders constraints with ODE's process-global random generator;
 /// the constructor seeds it, so a run repeats exactly as long as one world is stepped at a time
 /// per process.
 
+#include <ode/ode.h>
+
+#include <Eigen/Core>
 #include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
-#include <ode/ode.h>
 
 namespace surefoot::sim {
 
@@ -39,9 +40,9 @@ bool IsRobotGeom(dGeomID geom);
 /// Softness and friction of a contact point, as physical figures: a value. ODE's soft ERP and CFM
 /// follow from them and the time step (MakeSurface).
 struct ContactParams {
-  double friction = 0.5;              ///< Coulomb coefficient mu, >= 0 (paper: 0.5)
-  double stiffness_n_per_m = 1.0e5;   ///< normal stiffness per contact point, > 0
-  double damping_n_s_per_m = 2.0e3;   ///< normal damping per contact point, >= 0
+  double friction = 0.5;             ///< Coulomb coefficient mu, >= 0 (paper: 0.5)
+  double stiffness_n_per_m = 1.0e5;  ///< normal stiffness per contact point, > 0
+  double damping_n_s_per_m = 2.0e3;  ///< normal damping per contact point, >= 0
 };
 
 /// The ODE surface of ContactParams for the time step `dt` (s): soft ERP = dt k / (dt k + c),
@@ -51,10 +52,10 @@ dSurfaceParameters MakeSurface(const ContactParams& params, double dt);
 /// Physics settings: a value. Validate() says what is out of range.
 struct WorldConfig {
   std::chrono::nanoseconds time_step{std::chrono::milliseconds(1)};  ///< 0.1 ms .. 10 ms
-  bool quick_step = true;         ///< dWorldQuickStep (iterative); false: dWorldStep (exact LCP, slow)
-  int solver_iterations = 20;     ///< dWorldQuickStep iterations, 1 .. 1000
-  double gravity_mps2 = 9.81;     ///< magnitude, along -z of W, 0 .. 20
-  ContactParams contact;          ///< surface of contacts the terrain does not describe
+  bool quick_step = true;      ///< dWorldQuickStep (iterative); false: dWorldStep (exact LCP, slow)
+  int solver_iterations = 20;  ///< dWorldQuickStep iterations, 1 .. 1000
+  double gravity_mps2 = 9.81;  ///< magnitude, along -z of W, 0 .. 20
+  ContactParams contact;       ///< surface of contacts the terrain does not describe
   int max_contacts_per_pair = 4;  ///< contact points one geom pair may create, 1 .. 64
 };
 

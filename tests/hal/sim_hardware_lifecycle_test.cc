@@ -2,9 +2,9 @@
 // Configure, Write needs Activate, Activate latches the measured pose so nothing jumps, and
 // Deactivate damps before it switches the motors off.
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "model/algorithms.h"
 #include "tests/sim/sim_test_util.h"
@@ -42,7 +42,8 @@ TEST(SimHardwareLifecycleTest, WriteBeforeActivateIsAnErrorAndChangesNothing) {
   FlatGroundRig rig;
   ASSERT_EQ(rig.hardware.Init(), hal::TransitionStatus::kOk);
   ASSERT_EQ(rig.hardware.Configure(), hal::TransitionStatus::kOk);
-  EXPECT_EQ(rig.hardware.Write(HoldCommand(model::NominalStanceJoints())), hal::CycleStatus::kError);
+  EXPECT_EQ(rig.hardware.Write(HoldCommand(model::NominalStanceJoints())),
+            hal::CycleStatus::kError);
   EXPECT_EQ(rig.hardware.last_error(), "Write: hardware is not active");
   EXPECT_EQ(rig.hardware.latched_command().joints[0].mode, hal::CommandMode::kOff);
 }
@@ -85,7 +86,8 @@ TEST(SimHardwareLifecycleTest, DeactivateDampsThenSwitchesOff) {
   EXPECT_GT(tau.cwiseAbs().maxCoeff(), 0.01);
   rig.Run(0.5);  // past the damping time
   EXPECT_EQ(rig.hardware.motor_torques().cwiseAbs().maxCoeff(), 0.0);
-  EXPECT_EQ(rig.hardware.Write(HoldCommand(model::NominalStanceJoints())), hal::CycleStatus::kError);
+  EXPECT_EQ(rig.hardware.Write(HoldCommand(model::NominalStanceJoints())),
+            hal::CycleStatus::kError);
 }
 
 TEST(SimHardwareLifecycleTest, InitRefusesABadMotorConfigWithTheReason) {

@@ -1,8 +1,8 @@
 // The motor model: the driver's PD law per mode, the torque limit, the velocity-torque curve.
 
-#include <gtest/gtest.h>
-
 #include "sim/motor_model.h"
+
+#include <gtest/gtest.h>
 
 namespace surefoot::sim {
 namespace {
@@ -47,9 +47,9 @@ TEST(MotorModelTest, TorqueIsClampedToTheLimitAtRest) {
 
 TEST(MotorModelTest, DrivingTorqueFallsLinearlyToZeroAtTheNoLoadSpeed) {
   const MotorParams p = Motor();
-  EXPECT_DOUBLE_EQ(CalcTorqueLimit(p, 1.0, 10.0), 30.0);   // knee of the curve
-  EXPECT_DOUBLE_EQ(CalcTorqueLimit(p, 1.0, 20.0), 15.0);   // half way down
-  EXPECT_DOUBLE_EQ(CalcTorqueLimit(p, -1.0, -20.0), 15.0); // same backwards
+  EXPECT_DOUBLE_EQ(CalcTorqueLimit(p, 1.0, 10.0), 30.0);    // knee of the curve
+  EXPECT_DOUBLE_EQ(CalcTorqueLimit(p, 1.0, 20.0), 15.0);    // half way down
+  EXPECT_DOUBLE_EQ(CalcTorqueLimit(p, -1.0, -20.0), 15.0);  // same backwards
   EXPECT_DOUBLE_EQ(CalcTorqueLimit(p, 1.0, 30.0), 0.0);
   EXPECT_DOUBLE_EQ(CalcTorqueLimit(p, 1.0, 45.0), 0.0);
   EXPECT_DOUBLE_EQ(ClampMotorTorque(p, 25.0, 25.0), 7.5);

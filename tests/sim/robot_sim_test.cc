@@ -1,15 +1,16 @@
 // The ODE robot against the model it is built from: kinematics, masses, joint read-back, and the
 // drop test of issue 3 (at rest, the summed contact forces carry m g).
 
+#include "sim/robot_sim.h"
+
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <random>
 
-#include <gtest/gtest.h>
-
 #include "model/algorithms.h"
-#include "sim/robot_sim.h"
 #include "sim/stand_controller.h"
 #include "sim_test_util.h"
 
@@ -32,7 +33,9 @@ model::Vector12 RandomJoints(std::mt19937_64* rng) {
 model::Isometry3 RandomPose(std::mt19937_64* rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   model::Isometry3 X = model::Isometry3::Identity();
-  X.linear() = Eigen::Quaterniond(1.0, 0.3 * u(*rng), 0.3 * u(*rng), u(*rng)).normalized().toRotationMatrix();
+  X.linear() = Eigen::Quaterniond(1.0, 0.3 * u(*rng), 0.3 * u(*rng), u(*rng))
+                   .normalized()
+                   .toRotationMatrix();
   X.translation() = model::Vector3(u(*rng), u(*rng), 1.0 + 0.2 * u(*rng));
   return X;
 }

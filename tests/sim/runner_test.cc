@@ -1,14 +1,14 @@
 // surefoot-sim's command line and the scenario runner: arguments, exit codes, a clean stop, the
 // files a run writes, determinism, fall detection.
 
+#include <gtest/gtest.h>
+
 #include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "sim/scenario_runner.h"
 
@@ -63,7 +63,8 @@ RunOptions FlatRun(const fs::path& out, double duration_s, std::uint64_t seed) {
 TEST(RunnerTest, HelpPrintsTheUsageAndSucceeds) {
   const Cli cli = RunCli({"--help"});
   EXPECT_EQ(cli.code, 0);
-  EXPECT_NE(cli.out.find("usage: surefoot-sim run SCENARIO [--seed N] [--out DIR]"), std::string::npos);
+  EXPECT_NE(cli.out.find("usage: surefoot-sim run SCENARIO [--seed N] [--out DIR]"),
+            std::string::npos);
 }
 
 TEST(RunnerTest, NoCommandIsABadArgument) {
@@ -93,7 +94,8 @@ TEST(RunnerTest, MissingScenarioIsABadArgument) {
 TEST(RunnerTest, UnknownControllerIsABadArgument) {
   const Cli cli = RunCli({"run", kFlat.string(), "--controller", "trot"});
   EXPECT_EQ(cli.code, 2);
-  EXPECT_NE(cli.err.find("--controller trot: unknown (allowed: stand)"), std::string::npos) << cli.err;
+  EXPECT_NE(cli.err.find("--controller trot: unknown (allowed: stand)"), std::string::npos)
+      << cli.err;
 }
 
 TEST(RunnerTest, BadScenarioFileExitsOneWithTheLoadersMessage) {
@@ -129,9 +131,9 @@ TEST(RunnerTest, StopFlagEndsTheRunCleanlyWithWhatWasRecorded) {
 TEST(RunnerTest, InterruptedCommandLineExitsWith130AndWritesMetrics) {
   const fs::path dir = TempDir("interrupted");
   std::atomic<bool> stop{true};
-  const Cli cli = RunCli({"run", kFlat.string(), "--out", dir.string(), "--config",
-                          kConfig.string(), "--quiet"},
-                         &stop);
+  const Cli cli = RunCli(
+      {"run", kFlat.string(), "--out", dir.string(), "--config", kConfig.string(), "--quiet"},
+      &stop);
   EXPECT_EQ(cli.code, 130);
   EXPECT_TRUE(fs::exists(dir / "metrics.json"));
   EXPECT_NE(cli.out.find("flat: interrupted after 0.000 s"), std::string::npos) << cli.out;
@@ -146,7 +148,7 @@ TEST(RunnerTest, TelemetryHeaderStartsWithTimeAndRowsHaveEveryColumn) {
   std::getline(csv, row);
   EXPECT_EQ(header.rfind("time,base_x,base_y,base_z", 0), 0u) << header;
   EXPECT_EQ(std::count(header.begin(), header.end(), ','), std::count(row.begin(), row.end(), ','));
-  EXPECT_EQ(row.rfind("0.02,", 0), 0u) << row;
+  EXPECT_EQ(row.rfind("0.020000,", 0), 0u) << row;
 }
 
 TEST(RunnerTest, SameSeedWritesIdenticalTelemetryAndAnotherSeedDoesNot) {

@@ -1,10 +1,11 @@
-// The sensors: protocol quantisation, seeded noise, IMU bias and the accelerometer's specific force.
+// The sensors: protocol quantisation, seeded noise, IMU bias and the accelerometer's specific
+// force.
 
-#include <cmath>
+#include "sim/sensors.h"
 
 #include <gtest/gtest.h>
 
-#include "sim/sensors.h"
+#include <cmath>
 
 namespace surefoot::sim {
 namespace {
@@ -100,7 +101,8 @@ TEST(SensorsTest, RefusesNegativeNoise) {
     SensorModel sensors(config, 1);
     FAIL() << "accepted negative noise";
   } catch (const std::invalid_argument& error) {
-    EXPECT_STREQ(error.what(), "sim sensors: torque_noise_nm = -0.1 is out of range (allowed >= 0)");
+    EXPECT_STREQ(error.what(),
+                 "sim sensors: torque_noise_nm = -0.1 is out of range (allowed >= 0)");
   }
 }
 

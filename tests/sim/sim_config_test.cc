@@ -1,10 +1,11 @@
 // config/sim.yaml: the shipped file is valid and says what the defaults say; bad files are
 // refused with the file, key, value and range.
 
+#include "sim/sim_config.h"
+
 #include <gtest/gtest.h>
 
 #include "config/yaml_reader.h"
-#include "sim/sim_config.h"
 #include "sim_test_util.h"
 
 namespace surefoot::sim {
@@ -42,15 +43,17 @@ TEST(SimConfigTest, TorqueLimitsDefaultToTheUrdfsEfforts) {
 }
 
 TEST(SimConfigTest, AGivenTorqueLimitOverridesTheUrdf) {
-  const SimConfig config = ParseSimConfig("motors:\n  calf:\n    torque_limit_nm: 30\n", "sim.yaml");
+  const SimConfig config =
+      ParseSimConfig("motors:\n  calf:\n    torque_limit_nm: 30\n", "sim.yaml");
   const SimHardwareConfig hardware = MakeSimHardwareConfig(config, testing::Aliengo());
   EXPECT_DOUBLE_EQ(hardware.motors[2].torque_limit_nm, 30.0);
   EXPECT_DOUBLE_EQ(hardware.motors[1].torque_limit_nm, 35.278);
 }
 
 TEST(SimConfigTest, RefusesAnUnknownKey) {
-  EXPECT_NE(RefusalOf("world:\n  solver_iteration: 20\n").find("sim.yaml:2: world.solver_iteration"),
-            std::string::npos)
+  EXPECT_NE(
+      RefusalOf("world:\n  solver_iteration: 20\n").find("sim.yaml:2: world.solver_iteration"),
+      std::string::npos)
       << RefusalOf("world:\n  solver_iteration: 20\n");
 }
 

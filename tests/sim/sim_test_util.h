@@ -25,7 +25,8 @@ struct FlatGroundRig {
   explicit FlatGroundRig(std::uint64_t seed = 1, const SimConfig& config = DefaultSimConfig(),
                          const model::Vector12& q = model::NominalStanceJoints(),
                          double drop_height_m = 0.0)
-      : world(config.world, seed), robot(Aliengo(), &world),
+      : world(config.world, seed),
+        robot(Aliengo(), &world),
         hardware(MakeSimHardwareConfig(config, Aliengo()), &world, &robot, seed) {
     world.AddGroundPlane(0.0);
     model::Isometry3 X_WB = model::Isometry3::Identity();

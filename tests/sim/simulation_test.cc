@@ -1,12 +1,13 @@
 // The assembled Simulation: the robot stands on the scenario's terrain, and its feet load the
 // terrain's mechanics (the plank springs) through the world's contacts.
 
+#include "sim/simulation.h"
+
 #include <gtest/gtest.h>
 
 #include "config/config_loader.h"
 #include "model/algorithms.h"
 #include "sim/scenario.h"
-#include "sim/simulation.h"
 #include "sim/stand_controller.h"
 #include "sim_test_util.h"
 

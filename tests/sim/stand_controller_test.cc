@@ -1,16 +1,17 @@
 // The stand controller in the simulator: it holds the nominal height, stands up from a crouch,
 // and its gravity feed-forward is what the ODE robot really needs.
 
+#include "sim/stand_controller.h"
+
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 
-#include <gtest/gtest.h>
-
 #include "model/algorithms.h"
 #include "sim/simulation.h"
-#include "sim/stand_controller.h"
 #include "sim_test_util.h"
 
 namespace surefoot::sim {
@@ -61,9 +62,10 @@ TEST(StandControllerTest, HoldsTheNominalHeightForTenSeconds) {
     worst = std::max(worst, std::abs(rig.height() - nominal));
     worst_tilt = std::max(worst_tilt, rig.tilt());
   }
-  std::printf("stand: nominal trunk height %.4f m, final %.4f m, worst error over 10 s %.2f mm, "
-              "worst tilt %.3f deg\n",
-              nominal, rig.height(), 1e3 * worst, worst_tilt * 180.0 / std::numbers::pi);
+  std::printf(
+      "stand: nominal trunk height %.4f m, final %.4f m, worst error over 10 s %.2f mm, "
+      "worst tilt %.3f deg\n",
+      nominal, rig.height(), 1e3 * worst, worst_tilt * 180.0 / std::numbers::pi);
   EXPECT_LT(worst, 0.005);
   EXPECT_LT(worst_tilt, 0.02);
 }
@@ -85,7 +87,8 @@ TEST(StandControllerTest, FeedForwardIsTheTorqueTheStanceNeeds) {
   const model::Vector12& tau = rig.sim().hardware().motor_torques();
   const model::Vector12& ff = rig.controller().gravity_torques();
   // The PD adds little on top: the model's statics match the ODE robot's (up to joint friction).
-  EXPECT_LT((tau - ff).cwiseAbs().maxCoeff(), 1.0) << "motor " << tau.transpose() << "\nff " << ff.transpose();
+  EXPECT_LT((tau - ff).cwiseAbs().maxCoeff(), 1.0)
+      << "motor " << tau.transpose() << "\nff " << ff.transpose();
   EXPECT_GT(ff.cwiseAbs().maxCoeff(), 5.0);
 }
 

@@ -1,12 +1,12 @@
 // The World: soft contacts with the stiffness asked for, contact feedback, collision filtering,
 // step hooks, and refusal of bad settings.
 
+#include "sim/world.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
-
-#include "sim/world.h"
 
 namespace surefoot::sim {
 namespace {
