@@ -13,14 +13,24 @@
 namespace surefoot::sim {
 namespace {
 
-void InitOdeOnce() {
+// ODE's collision code keeps per-thread data: the first World initialises the library, and every
+// thread that builds or steps a world allocates its data once.
+void InitOdeForThisThread() {
   static std::once_flag once;
   std::call_once(once, [] {
-    if (dInitODE2(0) == 0 || dAllocateODEDataForThread(dAllocateMaskAll) == 0) {
+    if (dInitODE2(0) == 0) {
       std::fputs("surefoot::sim: dInitODE2 failed\n", stderr);
       std::abort();
     }
   });
+  thread_local bool allocated = false;
+  if (!allocated) {
+    if (dAllocateODEDataForThread(dAllocateMaskAll) == 0) {
+      std::fputs("surefoot::sim: dAllocateODEDataForThread failed\n", stderr);
+      std::abort();
+    }
+    allocated = true;
+  }
 }
 
 template <typename T>
@@ -66,7 +76,7 @@ void Validate(const WorldConfig& config) {
 
 World::World(const WorldConfig& config, std::uint64_t seed) : config_(config) {
   Validate(config_);
-  InitOdeOnce();
+  InitOdeForThisThread();
   dt_ = std::chrono::duration<double>(config_.time_step).count();
   dRandSetSeed(static_cast<unsigned long>(seed));
   world_ = dWorldCreate();
@@ -182,6 +192,7 @@ void World::Collide(dGeomID o1, dGeomID o2) {
 }
 
 void World::Step() {
+  InitOdeForThisThread();
   for (const auto& entry : pre_step_) entry.second(dt_);
   for (Tracked& t : tracked_) {
     t.force.setZero();

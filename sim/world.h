@@ -14,6 +14,9 @@
 /// by the normal force). The terrain may give each of its geoms its own surface
 /// (SetSurfaceFunction).
 ///
+/// Threads: a world may be built on one thread and stepped on another (ODE's per-thread data is
+/// allocated on first use), but only one thread may use it at a time.
+///
 /// Determinism: dWorldQuickStep reorders constraints with ODE's process-global random generator;
 /// the constructor seeds it, so a run repeats exactly as long as one world is stepped at a time
 /// per process.

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace surefoot::sim {
@@ -102,6 +103,16 @@ TEST(WorldTest, HooksRunInOrderAroundTheStepUntilRemoved) {
   world.Step();
   EXPECT_EQ(calls, (std::vector<std::string>{"pre", "post 0.001000", "post 0.001000"}));
   EXPECT_EQ(world.time(), std::chrono::milliseconds(2));
+}
+
+TEST(WorldTest, StepsOnAnotherThreadThanTheOneThatBuiltIt) {
+  World world(WorldConfig{}, 1);
+  world.AddGroundPlane(0.0);
+  Ball ball(&world, 2.0, 0.05);
+  const int tracked = world.TrackContacts(ball.geom);
+  std::thread stepper([&world] { RunFor(&world, 0.5); });
+  stepper.join();
+  EXPECT_NEAR(world.contact_force(tracked).z(), 2.0 * 9.81, 1e-2);
 }
 
 TEST(WorldTest, RefusesSolverIterationsOutOfRange) {
