@@ -10,6 +10,21 @@ if(TARGET surefoot_hal_can)
   surefoot_add_benchmark(bench_can SOURCES bench_can.cc DEPS surefoot::hal_can)
 endif()
 
+if(TARGET surefoot_wbc)
+  # DenseQpSolver on the WBC's force-distribution QP (median and p99 per solve).
+  surefoot_add_benchmark(bench_qp SOURCES bench_qp.cc DEPS surefoot::wbc)
+endif()
+
+# daemon: the loop-jitter probe (period error at 250 Hz, with and without a CPU hog).
+if(TARGET surefoot_daemon)
+  surefoot_add_benchmark(bench_jitter SOURCES bench_jitter.cc DEPS surefoot::daemon)
+endif()
+
+# mpc: one real-time SQP iteration of the 67-stage crawl MPC (median, p99).
+if(TARGET surefoot_mpc_sqp)
+  surefoot_add_benchmark(bench_mpc SOURCES bench_mpc.cc DEPS surefoot::mpc_sqp)
+endif()
+
 # sim: real-time factor of the plank scenario with the robot standing (QuickStep and dWorldStep).
 if(TARGET surefoot_sim)
   surefoot_add_benchmark(bench_sim SOURCES bench_sim.cc DEPS surefoot::sim)
