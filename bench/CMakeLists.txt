@@ -19,3 +19,8 @@ endif()
 if(TARGET surefoot_daemon)
   surefoot_add_benchmark(bench_jitter SOURCES bench_jitter.cc DEPS surefoot::daemon)
 endif()
+
+# sim: real-time factor of the plank scenario with the robot standing (QuickStep and dWorldStep).
+if(TARGET surefoot_sim)
+  surefoot_add_benchmark(bench_sim SOURCES bench_sim.cc DEPS surefoot::sim)
+endif()
