@@ -21,6 +21,6 @@ if(TARGET surefoot_daemon)
 endif()
 
 # sim: real-time factor of the plank scenario with the robot standing (QuickStep and dWorldStep).
-if(TARGET surefoot_sim)
-  surefoot_add_benchmark(bench_sim SOURCES bench_sim.cc DEPS surefoot::sim)
+if(TARGET surefoot_sim_daemon)
+  surefoot_add_benchmark(bench_sim SOURCES bench_sim.cc DEPS surefoot::sim_daemon)
 endif()

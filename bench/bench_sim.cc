@@ -16,7 +16,7 @@
 #include "sim/scenario.h"
 #include "sim/sim_config.h"
 #include "sim/simulation.h"
-#include "sim/stand_controller.h"
+#include "sim/daemon_controller.h"
 
 namespace surefoot::sim {
 namespace {
@@ -29,6 +29,8 @@ double ThreadCpuSeconds() {
 
 void RunPlanksStanding(benchmark::State& state, bool quick_step, double seconds) {
   const Scenario scenario = LoadScenario(SUREFOOT_SOURCE_DIR "/config/scenarios/planks.yaml");
+  const config::RobotConfig robot_config =
+      config::LoadRobotConfig(SUREFOOT_SOURCE_DIR "/config/robot.yaml");
   const config::ControllerConfig controller_config =
       config::LoadControllerConfig(SUREFOOT_SOURCE_DIR "/config/controller.yaml");
   SimConfig config = LoadSimConfig(SUREFOOT_SOURCE_DIR "/config/sim.yaml");
@@ -42,7 +44,7 @@ void RunPlanksStanding(benchmark::State& state, bool quick_step, double seconds)
   for (auto _ : state) {
     state.PauseTiming();
     Simulation sim(model, config, scenario.terrain, scenario.start, q, 1);
-    StandController controller(model, controller_config.stand_up, q);
+    DaemonController controller(model, robot_config, controller_config, config.world.gravity_mps2);
     SimHardware& hardware = sim.hardware();
     hardware.Init();
     hardware.Configure();

@@ -19,13 +19,18 @@ surefoot_add_library(daemon
     sequencer.cc
     signals.cc
     stand_up_controller.cc
-  DEPS surefoot::daemon_shm surefoot::hal surefoot::config Threads::Threads PkgConfig::SYSTEMD)
+  DEPS surefoot::daemon_shm surefoot::hal surefoot::config surefoot::model Threads::Threads
+       PkgConfig::SYSTEMD)
 
-# surefootd: built once a hal backend exists (hal/can; sim/ for --hal sim once it lands).
-if(TARGET surefoot_hal_can)
+# surefootd: --hal sim (the default) needs sim/; --hal can is compiled in where hal/can exists.
+if(TARGET surefoot_sim)
   add_executable(surefootd surefootd_main.cc)
-  target_link_libraries(surefootd PRIVATE surefoot::daemon surefoot::config surefoot::hal_can)
-  target_compile_definitions(surefootd PRIVATE SUREFOOT_HAVE_HAL_CAN=1)
+  target_link_libraries(surefootd PRIVATE surefoot::daemon surefoot::config surefoot::model
+                                          surefoot::sim)
+  if(TARGET surefoot_hal_can)
+    target_link_libraries(surefootd PRIVATE surefoot::hal_can)
+    target_compile_definitions(surefootd PRIVATE SUREFOOT_HAVE_HAL_CAN=1)
+  endif()
   surefoot_target_defaults(surefootd)
   install(TARGETS surefootd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -48,11 +48,12 @@ std::string DescribeState(const DaemonState& state) {
 }
 
 Daemon::Daemon(hal::Hardware& hardware, const config::RobotConfig& robot,
-               const config::ControllerConfig& controller, const DaemonConfig& config)
+               const config::ControllerConfig& controller, const DaemonConfig& config,
+               const StandTorques& feed_forward)
     : hardware_(hardware),
       config_(config),
       periods_(PeriodsOf(controller.loops, config)),
-      cycle_(robot, controller, config),
+      cycle_(robot, controller, config, feed_forward),
       sequencer_(config.stand_on_start) {}
 
 Daemon::~Daemon() { Shutdown(); }

@@ -27,8 +27,10 @@ std::string DescribeState(const DaemonState& state);
 class Daemon {
  public:
   /// Validates the configuration (no I/O); throws std::invalid_argument as RtCycle does.
+  /// `feed_forward` as for RtCycle.
   Daemon(hal::Hardware& hardware, const config::RobotConfig& robot,
-         const config::ControllerConfig& controller, const DaemonConfig& config);
+         const config::ControllerConfig& controller, const DaemonConfig& config,
+         const StandTorques& feed_forward = {});
   Daemon(const Daemon&) = delete;
   Daemon& operator=(const Daemon&) = delete;
   /// Shuts down if still running.

@@ -20,12 +20,15 @@ int ParseInt(std::string_view flag, std::string_view text) {
 }  // namespace
 
 std::string Usage() {
-  return "usage: surefootd [--hal sim|can] [--config DIR] [--rt-priority N] [--rt-cpu N]\n"
-         "                 [--mpc-priority N] [--mpc-cpu N] [--state-segment NAME]\n"
+  return "usage: surefootd [--hal sim|can] [--config DIR] [--scenario FILE] [--rt-priority N]\n"
+         "                 [--rt-cpu N] [--mpc-priority N] [--mpc-cpu N] [--state-segment NAME]\n"
          "                 [--no-stand] [--no-lock-memory] [--help]\n"
-         "  --hal sim|can          robot interface: the ODE world in process (default) or the\n"
-         "                         CAN motor bus of robot.yaml\n"
-         "  --config DIR           folder with robot.yaml and controller.yaml (default: config)\n"
+         "  --hal sim|can          robot interface: the ODE world in process, paced by the wall\n"
+         "                         clock (default), or the CAN motor bus of robot.yaml\n"
+         "  --config DIR           folder with robot.yaml, controller.yaml and (--hal sim)\n"
+         "                         sim.yaml (default: config)\n"
+         "  --scenario FILE        --hal sim: the world to stand in\n"
+         "                         (default: config/scenarios/flat.yaml)\n"
          "  --rt-priority N        SCHED_FIFO priority of the rt loop, 1..99, 0 = none (80)\n"
          "  --rt-cpu N             CPU the rt loop is pinned to, -1 = none (1)\n"
          "  --mpc-priority N       SCHED_FIFO priority of the mpc loop (60)\n"
@@ -54,7 +57,8 @@ Options ParseOptions(int argc, const char* const* argv) {
       options.daemon.lock_memory = false;
       continue;
     }
-    const bool takes_value = flag == "--hal" || flag == "--config" || flag == "--rt-priority" ||
+    const bool takes_value = flag == "--hal" || flag == "--config" || flag == "--scenario" ||
+                             flag == "--rt-priority" ||
                              flag == "--rt-cpu" || flag == "--mpc-priority" ||
                              flag == "--mpc-cpu" || flag == "--state-segment";
     if (!takes_value) throw std::invalid_argument("unknown option \"" + std::string(flag) + "\"");
@@ -67,6 +71,8 @@ Options ParseOptions(int argc, const char* const* argv) {
       options.hal = value;
     } else if (flag == "--config") {
       options.config_dir = std::string(value);
+    } else if (flag == "--scenario") {
+      options.scenario = std::string(value);
     } else if (flag == "--rt-priority") {
       options.daemon.rt.priority = ParseInt(flag, value);
     } else if (flag == "--rt-cpu") {

@@ -12,7 +12,9 @@ namespace surefoot::daemon {
 /// What the command line asks for: a value.
 struct Options {
   std::string hal = "sim";                    ///< "sim" or "can"
-  std::filesystem::path config_dir = "config";  ///< holds robot.yaml and controller.yaml
+  std::filesystem::path config_dir = "config";  ///< holds robot.yaml, controller.yaml, sim.yaml
+  /// --hal sim: the world (config/scenarios/*.yaml); the robot starts crouched at its start pose.
+  std::filesystem::path scenario = "config/scenarios/flat.yaml";
   DaemonConfig daemon;
   bool help = false;
 };

@@ -55,11 +55,12 @@ std::string_view ToString(Request request) {
 }
 
 RtCycle::RtCycle(const config::RobotConfig& robot, const config::ControllerConfig& controller,
-                 const DaemonConfig& daemon)
+                 const DaemonConfig& daemon, const StandTorques& feed_forward)
     : safety_(robot, daemon.safety, controller.stand_up.damping_kd),
       stand_up_(controller.stand_up),
       nominal_stance_(robot.nominal_stance),
       sit_pose_(daemon.sit_pose),
+      feed_forward_(feed_forward),
       stand_up_duration_(PositiveSeconds(controller.stand_up.duration_s, "stand_up.duration_s")),
       sit_down_duration_(daemon.sit_down_duration) {
   ValidateDaemonConfig(daemon);
@@ -76,13 +77,16 @@ void RtCycle::Apply(Request request, std::chrono::nanoseconds now) {
       state_.mode = ControlMode::kDamping;
       break;
     case Request::kStand:
-      if (!up && stand_up_.Start(state_.measured, nominal_stance_, stand_up_duration_, now)) {
+      // From damping: no torque is commanded yet, so the feed-forward ramps in from zero.
+      if (!up && stand_up_.Start(state_.measured, nominal_stance_, stand_up_duration_, now,
+                                 JointArray{}, feed_forward_.stance)) {
         state_.mode = ControlMode::kStandingUp;
       }
       break;
     case Request::kSitDown:
       if (up) {
-        state_.mode = stand_up_.Start(state_.measured, sit_pose_, sit_down_duration_, now)
+        state_.mode = stand_up_.Start(state_.measured, sit_pose_, sit_down_duration_, now,
+                                      feed_forward_.stance, feed_forward_.sit)
                           ? ControlMode::kSittingDown
                           : ControlMode::kDamping;
       }

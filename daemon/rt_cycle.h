@@ -26,8 +26,10 @@ class RtCycle {
   /// Throws std::invalid_argument, naming the field, the value and the allowed range, if the
   /// sit pose lies outside the joint limits, stand_up.duration_s or the sit-down duration is not
   /// positive, or a config is otherwise invalid.
+  /// `feed_forward`: the gravity torques of the stance and the sit pose (CalcStandingGravityTorques);
+  /// zero = joint PD alone.
   RtCycle(const config::RobotConfig& robot, const config::ControllerConfig& controller,
-          const DaemonConfig& daemon);
+          const DaemonConfig& daemon, const StandTorques& feed_forward = {});
   RtCycle(const RtCycle&) = delete;
   RtCycle& operator=(const RtCycle&) = delete;
 
@@ -51,6 +53,7 @@ class RtCycle {
   StandUpController stand_up_;
   JointArray nominal_stance_;
   JointArray sit_pose_;
+  StandTorques feed_forward_;
   std::chrono::nanoseconds stand_up_duration_;
   std::chrono::nanoseconds sit_down_duration_;
   std::uint64_t seen_estops_ = 0;

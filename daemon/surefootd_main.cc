@@ -1,19 +1,28 @@
 // surefootd: the Surefoot controller daemon (ARCHITECTURE.md "Programs"). Loads
-// DIR/robot.yaml and DIR/controller.yaml, brings up the chosen hal, runs the rt, supervisor
-// (and, once it exists, mpc) loops, and on SIGTERM or SIGINT sits the robot down (or damps) and
-// exits 0. Under systemd: systemd/surefootd.service (Type=notify, WatchdogSec).
+// DIR/robot.yaml and DIR/controller.yaml, brings up the chosen hal (--hal sim: the ODE world of
+// --scenario in process, paced by the wall clock, with DIR/sim.yaml; --hal can: the motor buses of
+// robot.yaml), runs the rt, supervisor (and, once it exists, mpc) loops, and on SIGTERM or SIGINT
+// sits the robot down (or damps) and exits 0. Under systemd: systemd/surefootd.service
+// (Type=notify, WatchdogSec).
 
 #include <cstdio>
 #include <exception>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "config/config_loader.h"
 #include "daemon/daemon.h"
 #include "daemon/options.h"
 #include "daemon/signals.h"
 #include "hal/hardware.h"
+#include "model/robot_model.h"
+#include "sim/paced_sim_hardware.h"
+#include "sim/scenario.h"
+#include "sim/sim_config.h"
+#include "sim/simulation.h"
 #if SUREFOOT_HAVE_HAL_CAN
 #include "hal/can/can_hardware.h"
 #endif
@@ -21,21 +30,21 @@
 namespace surefoot::daemon {
 namespace {
 
-std::unique_ptr<hal::Hardware> MakeHardware(const std::string& name,
-                                            const config::RobotConfig& robot,
-                                            const config::ControllerConfig& controller) {
-#if SUREFOOT_HAVE_HAL_CAN
-  if (name == "can") {
-    hal::can::CanHardwareOptions options;
-    options.damping_kd = controller.stand_up.damping_kd;
-    return std::make_unique<hal::can::CanHardware>(robot, options);
-  }
-#else
-  static_cast<void>(robot);
-  static_cast<void>(controller);
-#endif
-  throw std::runtime_error("--hal " + name + " is not part of this build");
-}
+constexpr double kGravity = 9.81;  // m/s^2, the real robot's feed-forward
+
+// The in-process world and its paced hardware (--hal sim).
+struct SimBackend {
+  SimBackend(const model::RobotModel& model, const Options& options)
+      : config(sim::LoadSimConfig(options.config_dir / "sim.yaml")),
+        scenario(sim::LoadScenario(options.scenario)),
+        simulation(model, config, scenario.terrain, scenario.start,
+                   model::Vector12(options.daemon.sit_pose.data()), scenario.default_seed),
+        hardware(simulation) {}
+  sim::SimConfig config;
+  sim::Scenario scenario;
+  sim::Simulation simulation;
+  sim::PacedSimHardware hardware;
+};
 
 int Main(int argc, char** argv) {
   const Options options = ParseOptions(argc, argv);
@@ -48,12 +57,57 @@ int Main(int argc, char** argv) {
   const config::ControllerConfig controller =
       config::LoadControllerConfig(options.config_dir / "controller.yaml");
   config::CheckConfigsCompatible(robot, controller);
-  const std::unique_ptr<hal::Hardware> hardware = MakeHardware(options.hal, robot, controller);
-  Daemon daemon(*hardware, robot, controller, options.daemon);
+  const model::RobotModel model = model::RobotModel::LoadFromFile(robot.urdf);
+
+  std::optional<SimBackend> sim;
+  std::unique_ptr<hal::Hardware> can;
+#if SUREFOOT_HAVE_HAL_CAN
+  hal::can::CanHardware* can_hardware = nullptr;
+#endif
+  hal::Hardware* hardware = nullptr;
+  double gravity = kGravity;
+  if (options.hal == "sim") {
+    sim.emplace(model, options);
+    hardware = &sim->hardware;
+    gravity = sim->config.world.gravity_mps2;
+  } else {
+#if SUREFOOT_HAVE_HAL_CAN
+    hal::can::CanHardwareOptions can_options;
+    can_options.damping_kd = controller.stand_up.damping_kd;
+    auto made = std::make_unique<hal::can::CanHardware>(robot, can_options);
+    can_hardware = made.get();
+    can = std::move(made);
+    hardware = can.get();
+#else
+    throw std::runtime_error("--hal " + options.hal + " is not part of this build");
+#endif
+  }
+  const StandTorques feed_forward{
+      CalcStandingGravityTorques(model, robot.nominal_stance, gravity),
+      CalcStandingGravityTorques(model, options.daemon.sit_pose, gravity)};
+  Daemon daemon(*hardware, robot, controller, options.daemon, feed_forward);
   daemon.Start();
-  std::fprintf(stderr, "surefootd: running with --hal %s, config %s\n", options.hal.c_str(),
-               options.config_dir.c_str());
-  return daemon.RunUntilSignal(signals);
+  std::fprintf(stderr, "surefootd: running with --hal %s, config %s%s%s\n", options.hal.c_str(),
+               options.config_dir.c_str(), sim ? ", scenario " : "",
+               sim ? options.scenario.c_str() : "");
+  const int code = daemon.RunUntilSignal(signals);
+#if SUREFOOT_HAVE_HAL_CAN
+  // The threads have stopped: the counters are safe to read here.
+  for (std::size_t b = 0; can_hardware != nullptr && b < robot.buses.size(); ++b) {
+    const hal::can::BusCounters& c = can_hardware->counters(static_cast<int>(b));
+    std::fprintf(stderr,
+                 "surefootd: bus %s: sent %llu, received %llu, replies %llu, imu %llu, "
+                 "garbage %llu, missed %llu, error frames %llu\n",
+                 robot.buses[b].interface.c_str(), static_cast<unsigned long long>(c.frames_sent),
+                 static_cast<unsigned long long>(c.frames_received),
+                 static_cast<unsigned long long>(c.replies),
+                 static_cast<unsigned long long>(c.imu_frames),
+                 static_cast<unsigned long long>(c.garbage_frames),
+                 static_cast<unsigned long long>(c.missed_replies),
+                 static_cast<unsigned long long>(c.error_frames));
+  }
+#endif
+  return code;
 }
 
 }  // namespace

@@ -15,7 +15,6 @@
 #include "sim/scenario.h"
 #include "sim/sim_config.h"
 #include "sim/simulation.h"
-#include "sim/stand_controller.h"
 #include "sim/telemetry.h"
 #include "sim/terrain.h"
 
@@ -79,7 +78,7 @@ double TiltOf(const model::Matrix3& R_WB) {
 
 std::string UsageText() {
   return "usage: surefoot-sim run SCENARIO [--seed N] [--out DIR] [--duration S]\n"
-         "                        [--controller stand] [--config DIR] [--telemetry-hz F]\n"
+         "                        [--controller daemon] [--config DIR] [--telemetry-hz F]\n"
          "                        [--truth-to-controller] [--quiet]\n"
          "       surefoot-sim --help\n"
          "\n"
@@ -90,7 +89,8 @@ std::string UsageText() {
          "  --seed N              terrain, sensor and solver seed (default: the scenario's)\n"
          "  --out DIR             output folder, created if missing (default out/run)\n"
          "  --duration S          simulated seconds at most (default: the scenario's)\n"
-         "  --controller NAME     stand: joint PD to the nominal stance, then hold (default)\n"
+         "  --controller NAME     daemon: surefootd's controller assembly in lock-step (staged\n"
+         "                        stand-up with gravity feed-forward, then hold; default)\n"
          "  --config DIR          folder with robot.yaml, controller.yaml, sim.yaml (default config)\n"
          "  --telemetry-hz F      telemetry rows per simulated second, at most one per control\n"
          "                        cycle (default 50)\n"
@@ -129,8 +129,8 @@ RunOptions ParseRunArguments(const std::vector<std::string>& args) {
       options.duration_s = ParsePositive(flag, NeedValue(args, &i, flag, inline_value));
     } else if (flag == "--controller") {
       options.controller = NeedValue(args, &i, flag, inline_value);
-      if (options.controller != "stand") {
-        throw UsageError("--controller " + options.controller + ": unknown (allowed: stand)");
+      if (options.controller != "daemon") {
+        throw UsageError("--controller " + options.controller + ": unknown (allowed: daemon)");
       }
     } else if (flag == "--config") {
       options.config_dir = NeedValue(args, &i, flag, inline_value);
@@ -215,8 +215,8 @@ void WriteMetricsJson(const RunMetrics& m, const std::filesystem::path& path) {
   if (!out) throw std::runtime_error("metrics: cannot write " + path.string());
 }
 
-RunMetrics RunScenario(const RunOptions& options, const std::atomic<bool>* stop,
-                       const ProgressFunction& progress) {
+RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_controller,
+                       const std::atomic<bool>* stop, const ProgressFunction& progress) {
   const Scenario scenario = LoadScenario(options.scenario);
   const config::RobotConfig robot_config = config::LoadRobotConfig(options.config_dir / "robot.yaml");
   const config::ControllerConfig controller_config =
@@ -233,7 +233,9 @@ RunMetrics RunScenario(const RunOptions& options, const std::atomic<bool>* stop,
 
   const model::Vector12 q_stance(robot_config.nominal_stance.data());
   Simulation sim(model, config, scenario.terrain, scenario.start, q_stance, metrics.seed);
-  StandController controller(model, controller_config.stand_up, q_stance, config.world.gravity_mps2);
+  const std::unique_ptr<Controller> made = make_controller(
+      ControllerContext{model, robot_config, controller_config, config.world.gravity_mps2});
+  Controller& controller = *made;
 
   // Lock-step: a whole number of physics steps per control cycle.
   const double dt = sim.world().dt();
@@ -356,8 +358,8 @@ RunMetrics RunScenario(const RunOptions& options, const std::atomic<bool>* stop,
   return metrics;
 }
 
-int RunCommandLine(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
-                   const std::atomic<bool>* stop) {
+int RunCommandLine(const std::vector<std::string>& args, const ControllerFactory& make_controller,
+                   std::ostream& out, std::ostream& err, const std::atomic<bool>* stop) {
   if (args.empty()) {
     err << "surefoot-sim: a command is needed\n" << UsageText();
     return 2;
@@ -391,7 +393,7 @@ int RunCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   };
   RunMetrics metrics;
   try {
-    metrics = RunScenario(options, stop, progress);
+    metrics = RunScenario(options, make_controller, stop, progress);
   } catch (const std::exception& error) {
     err << "surefoot-sim: " << error.what() << "\n";
     return 1;

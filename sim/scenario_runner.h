@@ -14,13 +14,17 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "config/controller_config.h"
+#include "config/robot_config.h"
 #include "model/robot_model.h"
+#include "sim/controller.h"
 
 namespace surefoot::sim {
 
@@ -30,13 +34,24 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;           ///< the scenario's default seed if empty
   std::filesystem::path out_dir = "out/run";   ///< created if missing
   std::optional<double> duration_s;            ///< the scenario's duration if empty; > 0
-  std::string controller = "stand";            ///< the only one until the daemon's lands
+  std::string controller = "daemon";           ///< the daemon's controller assembly (the only one)
   std::filesystem::path config_dir = "config"; ///< robot.yaml, controller.yaml, sim.yaml
   double telemetry_rate_hz = 50.0;             ///< rows per simulated second, > 0; at most one
                                                ///< row per control cycle
   bool truth_to_controller = false;            ///< hand the controller the ground truth too
   bool quiet = false;                          ///< no progress lines
 };
+
+/// What a controller is built from: the run's model and configuration.
+struct ControllerContext {
+  const model::RobotModel& model;
+  const config::RobotConfig& robot;
+  const config::ControllerConfig& controller;
+  double gravity_mps2;
+};
+/// Builds the run's controller. The sim library has none of its own: surefoot-sim passes the
+/// daemon's (sim/daemon_controller.h, library surefoot::sim_daemon).
+using ControllerFactory = std::function<std::unique_ptr<Controller>(const ControllerContext&)>;
 
 /// Bad command-line arguments (exit code 2); what() says which and why.
 class UsageError : public std::invalid_argument {
@@ -98,14 +113,14 @@ using ProgressFunction = std::function<void(const RunMetrics& so_far)>;
 /// becoming true (SIGINT), and writes metrics.json and telemetry.csv into options.out_dir
 /// whatever ended the run. Throws std::runtime_error (or config::ConfigError) when a file cannot
 /// be read or written.
-RunMetrics RunScenario(const RunOptions& options, const std::atomic<bool>* stop,
-                       const ProgressFunction& progress);
+RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_controller,
+                       const std::atomic<bool>* stop, const ProgressFunction& progress);
 
 /// The whole command line of `surefoot-sim` (argv[0] excluded): returns the exit code. 0: the
 /// run ended (whatever its outcome) or --help; 1: a bad scenario or config file, or an I/O error
 /// (the message on `err`); 2: bad arguments (message and usage on `err`); 130: interrupted by
 /// `stop` (metrics and telemetry still written).
-int RunCommandLine(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
-                   const std::atomic<bool>* stop);
+int RunCommandLine(const std::vector<std::string>& args, const ControllerFactory& make_controller,
+                   std::ostream& out, std::ostream& err, const std::atomic<bool>* stop);
 
 }  // namespace surefoot::sim

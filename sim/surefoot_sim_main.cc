@@ -1,29 +1,90 @@
-// surefoot-sim: headless scenario runs (sim/scenario_runner.h). SIGINT (Ctrl-C) and SIGTERM end a
-// run cleanly: the runner stops at the next control cycle and writes what was recorded.
+// surefoot-sim: headless scenario runs with the daemon's controller in lock-step
+// (sim/scenario_runner.h), and the motor-bus emulator (sim/can_emulator.h) for surefootd --hal can.
+// SIGINT (Ctrl-C) and SIGTERM end either cleanly: a run stops at the next control cycle and writes
+// what was recorded; the emulator prints its counters and exits 0. SIGUSR1 toggles the emulator's
+// --silent-bus.
 
 #include <atomic>
 #include <csignal>
+#include <exception>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "sim/daemon_controller.h"
 #include "sim/scenario_runner.h"
+#if SUREFOOT_HAVE_SIM_CAN
+#include "sim/can_emulator.h"
+#endif
 
 namespace {
 
 std::atomic<bool> g_stop{false};
+std::atomic<int> g_toggles{0};
 static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs a lock-free count");
 
-extern "C" void OnSignal(int /*signal*/) { g_stop.store(true, std::memory_order_relaxed); }
+extern "C" void OnStop(int /*signal*/) { g_stop.store(true, std::memory_order_relaxed); }
+extern "C" void OnToggle(int /*signal*/) { g_toggles.fetch_add(1, std::memory_order_relaxed); }
+
+void Handle(int signal, void (*handler)(int)) {
+  struct sigaction action {};
+  action.sa_handler = handler;
+  sigemptyset(&action.sa_mask);
+  sigaction(signal, &action, nullptr);
+}
+
+constexpr const char* kEmulateUsage =
+    "usage: surefoot-sim emulate --can IFACE[,IFACE...] [--scenario FILE] [--config DIR]\n"
+    "                            [--silent-bus N [--silent-on-signal]] [--drop-share P] [--seed N]\n"
+    "Answers surefootd --hal can on the buses of DIR/robot.yaml (one IFACE per bus, in order) as\n"
+    "the Aliengo's motors and IMU would, with the ODE world of FILE paced by the wall clock.\n"
+    "  --silent-bus N        bus N sends nothing (from the start, or with --silent-on-signal\n"
+    "                        from the first SIGUSR1; each SIGUSR1 toggles it)\n"
+    "  --drop-share P        drop this share of replies and IMU frames, [0, 1)\n"
+    "  --seed N              drops, sensor noise and terrain (default 1)\n";
+
+#if SUREFOOT_HAVE_SIM_CAN
+int Emulate(const std::vector<std::string>& args) {
+  surefoot::sim::EmulateOptions options;
+  try {
+    options = surefoot::sim::ParseEmulateArguments(args);
+  } catch (const surefoot::sim::UsageError& error) {
+    std::cerr << "surefoot-sim emulate: " << error.what() << "\n" << kEmulateUsage;
+    return 2;
+  }
+  try {
+    const surefoot::sim::EmulatorCounters c =
+        surefoot::sim::RunEmulator(options, g_stop, g_toggles, std::cerr);
+    std::cerr << "surefoot-sim emulate: stopped after " << c.sim_time_s << " s simulated: frames "
+              << c.frames_received << " received (" << c.commands << " commands, " << c.specials
+              << " mode frames, " << c.ignored << " ignored), " << c.replies_sent << " replies, "
+              << c.imu_samples << " IMU samples, " << c.frames_dropped << " dropped, "
+              << c.frames_silenced << " silenced; " << c.dropped_sim_time_s
+              << " s of physics backlog dropped\n";
+  } catch (const std::exception& error) {
+    std::cerr << "surefoot-sim emulate: " << error.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+#endif
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  struct sigaction action {};
-  action.sa_handler = OnSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  Handle(SIGINT, OnStop);
+  Handle(SIGTERM, OnStop);
+  Handle(SIGUSR1, OnToggle);
   const std::vector<std::string> args(argv + 1, argv + argc);
-  return surefoot::sim::RunCommandLine(args, std::cout, std::cerr, &g_stop);
+  if (!args.empty() && args[0] == "emulate") {
+#if SUREFOOT_HAVE_SIM_CAN
+    return Emulate(std::vector<std::string>(args.begin() + 1, args.end()));
+#else
+    std::cerr << "surefoot-sim: emulate is not part of this build (no hal/can)\n";
+    return 2;
+#endif
+  }
+  return surefoot::sim::RunCommandLine(args, surefoot::sim::MakeDaemonController, std::cout,
+                                       std::cerr, &g_stop);
 }

@@ -31,3 +31,12 @@ surefoot_add_gtest(daemon_rt_alloc_test SOURCES rt_alloc_test.cc
 add_test(NAME daemon_systemd_install
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/systemd_install_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(daemon_systemd_install PROPERTIES LABELS daemon TIMEOUT 60)
+
+# surefootd --hal sim as a process: stands the in-process ODE robot up, sits it down on SIGTERM.
+if(TARGET surefootd)
+  surefoot_add_gtest(daemon_surefootd_sim_test SOURCES surefootd_sim_test.cc
+    DEPS surefoot::daemon surefoot::config LABELS daemon)
+  target_compile_definitions(daemon_surefootd_sim_test PRIVATE
+    SUREFOOTD="$<TARGET_FILE:surefootd>")
+  add_dependencies(daemon_surefootd_sim_test surefootd)
+endif()

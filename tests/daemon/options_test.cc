@@ -31,6 +31,7 @@ TEST(OptionsTest, DefaultsAreSimWithTheRepositoryConfig) {
   const Options options = Parse({});
   EXPECT_EQ(options.hal, "sim");
   EXPECT_EQ(options.config_dir, "config");
+  EXPECT_EQ(options.scenario, "config/scenarios/flat.yaml");
   EXPECT_EQ(options.daemon.rt.priority, 80);
   EXPECT_TRUE(options.daemon.stand_on_start);
   EXPECT_FALSE(options.help);
@@ -38,11 +39,13 @@ TEST(OptionsTest, DefaultsAreSimWithTheRepositoryConfig) {
 
 TEST(OptionsTest, FlagsSetTheDaemonConfig) {
   const Options options =
-      Parse({"--hal", "can", "--config", "/etc/surefoot/config", "--rt-priority", "90",
+      Parse({"--hal", "can", "--config", "/etc/surefoot/config", "--scenario", "planks.yaml",
+             "--rt-priority", "90",
              "--rt-cpu", "0", "--mpc-priority", "0", "--mpc-cpu", "-1", "--state-segment", "",
              "--no-stand", "--no-lock-memory"});
   EXPECT_EQ(options.hal, "can");
   EXPECT_EQ(options.config_dir, "/etc/surefoot/config");
+  EXPECT_EQ(options.scenario, "planks.yaml");
   EXPECT_EQ(options.daemon.rt.priority, 90);
   EXPECT_EQ(options.daemon.rt.cpu, 0);
   EXPECT_EQ(options.daemon.mpc.priority, 0);

@@ -14,9 +14,15 @@ surefoot_add_gtest(hal_can_test
 
 # Registered by hand rather than with surefoot_add_gtest: every hil test shares vcan0, so they take
 # the `vcan` resource lock and never run at the same time, even under ctest -j.
+# vcan.h's skip logic, shared with every hil test (tests/integration too).
+add_library(surefoot_vcan_testing STATIC vcan.cc)
+target_link_libraries(surefoot_vcan_testing PUBLIC GTest::gtest)
+target_include_directories(surefoot_vcan_testing PUBLIC ${SUREFOOT_SOURCE_ROOT})
+surefoot_target_defaults(surefoot_vcan_testing)
+
 add_executable(hal_can_hil_test
-  socket_can_hil_test.cc can_hardware_hil_test.cc fake_motors.cc vcan.cc alloc_counter.cc)
-target_link_libraries(hal_can_hil_test PRIVATE surefoot::hal_can GTest::gtest GTest::gtest_main Threads::Threads)
+  socket_can_hil_test.cc can_hardware_hil_test.cc fake_motors.cc alloc_counter.cc)
+target_link_libraries(hal_can_hil_test PRIVATE surefoot::hal_can surefoot_vcan_testing GTest::gtest GTest::gtest_main Threads::Threads)
 target_include_directories(hal_can_hil_test PRIVATE ${SUREFOOT_SOURCE_ROOT})
 surefoot_target_defaults(hal_can_hil_test)
 include(GoogleTest)

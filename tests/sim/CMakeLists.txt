@@ -25,20 +25,21 @@ surefoot_add_gtest(sim_world_test
   SOURCES world_test.cc motor_model_test.cc sensors_test.cc sim_config_test.cc
   DEPS surefoot::sim
   LABELS sim)
+# These run the daemon's controller assembly (sim/daemon_controller.h) on the ODE robot.
 surefoot_add_gtest(sim_robot_test
-  SOURCES robot_sim_test.cc stand_controller_test.cc
-  DEPS surefoot::sim
+  SOURCES robot_sim_test.cc daemon_controller_test.cc
+  DEPS surefoot::sim_daemon
   LABELS sim)
-surefoot_add_gtest(sim_stand_alloc_test
-  SOURCES stand_controller_alloc_test.cc
-  DEPS surefoot::sim
+surefoot_add_gtest(sim_daemon_controller_alloc_test
+  SOURCES daemon_controller_alloc_test.cc
+  DEPS surefoot::sim_daemon
   LABELS sim)
 surefoot_add_gtest(sim_simulation_test
   SOURCES simulation_test.cc
-  DEPS surefoot::sim
+  DEPS surefoot::sim_daemon
   LABELS sim)
 surefoot_add_gtest(sim_runner_test
   SOURCES runner_test.cc
-  DEPS surefoot::sim
+  DEPS surefoot::sim_daemon
   LABELS sim)
 # ---- end simworld ----

@@ -10,7 +10,7 @@
 
 #include "model/algorithms.h"
 #include "sim/robot_sim.h"
-#include "sim/stand_controller.h"
+#include "sim/daemon_controller.h"
 #include "sim_test_util.h"
 
 namespace surefoot::sim {
@@ -104,10 +104,10 @@ TEST(RobotSimTest, JointAngleStaysContinuousPastPi) {
 // m g within 2 %. The robot holds its stance with the stand controller while it falls 10 cm.
 TEST(RobotSimTest, DroppedRobotComesToRestCarriedByItsWeight) {
   testing::FlatGroundRig rig(3, DefaultSimConfig(), model::NominalStanceJoints(), 0.10);
-  config::StandUpConfig stand;
-  stand.kp = 100.0;
-  stand.kd = 3.0;
-  StandController controller(Aliengo(), stand, model::NominalStanceJoints());
+  config::ControllerConfig stand = testing::ControllerConfig();
+  stand.stand_up.kp = 100.0;
+  stand.stand_up.kd = 3.0;
+  DaemonController controller(Aliengo(), testing::RobotConfig(), stand, 9.81);
   ASSERT_EQ(rig.hardware.Init(), hal::TransitionStatus::kOk);
   ASSERT_EQ(rig.hardware.Configure(), hal::TransitionStatus::kOk);
   ASSERT_EQ(rig.hardware.Activate(), hal::TransitionStatus::kOk);

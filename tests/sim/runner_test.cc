@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/daemon_controller.h"
 #include "sim/scenario_runner.h"
 
 namespace surefoot::sim {
@@ -43,7 +44,7 @@ struct Cli {
 Cli RunCli(const std::vector<std::string>& args, const std::atomic<bool>* stop = nullptr) {
   std::ostringstream out, err;
   Cli result;
-  result.code = RunCommandLine(args, out, err, stop);
+  result.code = RunCommandLine(args, MakeDaemonController, out, err, stop);
   result.out = out.str();
   result.err = err.str();
   return result;
@@ -93,7 +94,7 @@ TEST(RunnerTest, MissingScenarioIsABadArgument) {
 TEST(RunnerTest, UnknownControllerIsABadArgument) {
   const Cli cli = RunCli({"run", kFlat.string(), "--controller", "trot"});
   EXPECT_EQ(cli.code, 2);
-  EXPECT_NE(cli.err.find("--controller trot: unknown (allowed: stand)"), std::string::npos) << cli.err;
+  EXPECT_NE(cli.err.find("--controller trot: unknown (allowed: daemon)"), std::string::npos) << cli.err;
 }
 
 TEST(RunnerTest, BadScenarioFileExitsOneWithTheLoadersMessage) {
@@ -113,7 +114,7 @@ TEST(RunnerTest, StopFlagEndsTheRunCleanlyWithWhatWasRecorded) {
   const fs::path dir = TempDir("stop");
   std::atomic<bool> stop{false};
   const RunMetrics metrics =
-      RunScenario(FlatRun(dir, 10.0, 1), &stop, [&stop](const RunMetrics& m) {
+      RunScenario(FlatRun(dir, 10.0, 1), MakeDaemonController, &stop, [&stop](const RunMetrics& m) {
         if (m.time_s >= 1.0) stop = true;  // as SIGINT would, one simulated second in
       });
   EXPECT_EQ(metrics.outcome, Outcome::kInterrupted);
@@ -139,7 +140,7 @@ TEST(RunnerTest, InterruptedCommandLineExitsWith130AndWritesMetrics) {
 
 TEST(RunnerTest, TelemetryHeaderStartsWithTimeAndRowsHaveEveryColumn) {
   const fs::path dir = TempDir("columns");
-  RunScenario(FlatRun(dir, 0.2, 1), nullptr, nullptr);
+  RunScenario(FlatRun(dir, 0.2, 1), MakeDaemonController, nullptr, nullptr);
   std::istringstream csv(ReadFile(dir / "telemetry.csv"));
   std::string header, row;
   std::getline(csv, header);
@@ -151,9 +152,9 @@ TEST(RunnerTest, TelemetryHeaderStartsWithTimeAndRowsHaveEveryColumn) {
 
 TEST(RunnerTest, SameSeedWritesIdenticalTelemetryAndAnotherSeedDoesNot) {
   const fs::path a = TempDir("seed_a"), b = TempDir("seed_b"), c = TempDir("seed_c");
-  RunScenario(FlatRun(a, 1.0, 5), nullptr, nullptr);
-  RunScenario(FlatRun(b, 1.0, 5), nullptr, nullptr);
-  RunScenario(FlatRun(c, 1.0, 6), nullptr, nullptr);
+  RunScenario(FlatRun(a, 1.0, 5), MakeDaemonController, nullptr, nullptr);
+  RunScenario(FlatRun(b, 1.0, 5), MakeDaemonController, nullptr, nullptr);
+  RunScenario(FlatRun(c, 1.0, 6), MakeDaemonController, nullptr, nullptr);
   const std::string ta = ReadFile(a / "telemetry.csv");
   EXPECT_GT(ta.size(), 10000u);
   EXPECT_EQ(ta, ReadFile(b / "telemetry.csv"));
@@ -168,7 +169,7 @@ TEST(RunnerTest, TrunkBelowTheFallHeightEndsTheRunAsAFall) {
   std::ofstream(dir / "sim.yaml") << "evaluation:\n  fall_min_height_m: 0.5\n";  // above standing
   RunOptions options = FlatRun(dir / "out", 2.0, 1);
   options.config_dir = dir;
-  const RunMetrics metrics = RunScenario(options, nullptr, nullptr);
+  const RunMetrics metrics = RunScenario(options, MakeDaemonController, nullptr, nullptr);
   EXPECT_EQ(metrics.outcome, Outcome::kFell);
   EXPECT_EQ(metrics.falls, 1);
   EXPECT_EQ(metrics.fall_reason, "height");

@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "config/config_loader.h"
 #include "model/algorithms.h"
 #include "model/robot_model.h"
 #include "sim/robot_sim.h"
@@ -17,6 +18,18 @@ inline const model::RobotModel& Aliengo() {
   static const model::RobotModel model =
       model::RobotModel::LoadFromFile(SUREFOOT_SOURCE_DIR "/config/aliengo.urdf");
   return model;
+}
+
+inline const config::RobotConfig& RobotConfig() {
+  static const config::RobotConfig robot =
+      config::LoadRobotConfig(SUREFOOT_SOURCE_DIR "/config/robot.yaml");
+  return robot;
+}
+
+inline const config::ControllerConfig& ControllerConfig() {
+  static const config::ControllerConfig controller =
+      config::LoadControllerConfig(SUREFOOT_SOURCE_DIR "/config/controller.yaml");
+  return controller;
 }
 
 /// World with the plane z = 0, the robot standing on it at `q` (feet just touching), and its

@@ -7,7 +7,7 @@
 #include "model/algorithms.h"
 #include "sim/scenario.h"
 #include "sim/simulation.h"
-#include "sim/stand_controller.h"
+#include "sim/daemon_controller.h"
 #include "sim_test_util.h"
 
 namespace surefoot::sim {
@@ -17,7 +17,7 @@ using testing::Aliengo;
 
 // Stands the robot for `seconds` with the stand controller; returns the terrain's truth.
 TerrainTruth Stand(Simulation* sim, double seconds) {
-  StandController controller(Aliengo(), config::StandUpConfig{}, model::NominalStanceJoints());
+  DaemonController controller(Aliengo(), testing::RobotConfig(), testing::ControllerConfig(), 9.81);
   SimHardware& hw = sim->hardware();
   EXPECT_EQ(hw.Init(), hal::TransitionStatus::kOk);
   EXPECT_EQ(hw.Configure(), hal::TransitionStatus::kOk);

@@ -1,5 +1,6 @@
-// The stand controller in the simulator: it holds the nominal height, stands up from a crouch,
-// and its gravity feed-forward is what the ODE robot really needs.
+// The daemon's controller assembly in lock-step on the ODE robot (sim/daemon_controller.h): it
+// holds the nominal height, stands up from a crouch and its gravity feed-forward is what the ODE robot
+// really needs.
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +11,7 @@
 
 #include "model/algorithms.h"
 #include "sim/simulation.h"
-#include "sim/stand_controller.h"
+#include "sim/daemon_controller.h"
 #include "sim_test_util.h"
 
 namespace surefoot::sim {
@@ -23,7 +24,7 @@ class StandRig {
  public:
   explicit StandRig(const model::Vector12& q_start)
       : sim_(Aliengo(), DefaultSimConfig(), TerrainSpec{}, StartPose{}, q_start, 11),
-        controller_(Aliengo(), config::StandUpConfig{}, model::NominalStanceJoints()) {
+        controller_(Aliengo(), testing::RobotConfig(), testing::ControllerConfig(), 9.81) {
     SimHardware& hw = sim_.hardware();
     EXPECT_EQ(hw.Init(), hal::TransitionStatus::kOk);
     EXPECT_EQ(hw.Configure(), hal::TransitionStatus::kOk);
@@ -42,16 +43,16 @@ class StandRig {
   double height() const { return sim_.robot().truth().X_WB.translation().z(); }
   double tilt() const { return std::acos(sim_.robot().truth().X_WB.linear()(2, 2)); }
   Simulation& sim() { return sim_; }
-  const StandController& controller() const { return controller_; }
+  DaemonController& controller() { return controller_; }
 
  private:
   Simulation sim_;
-  StandController controller_;
+  DaemonController controller_;
   hal::RobotState state_;
   hal::RobotCommand command_;
 };
 
-TEST(StandControllerTest, HoldsTheNominalHeightForTenSeconds) {
+TEST(DaemonControllerTest, HoldsTheNominalHeightForTenSeconds) {
   StandRig rig(model::NominalStanceJoints());
   const double nominal = model::CalcStandingHeight(Aliengo(), model::NominalStanceJoints());
   double worst = 0.0;
@@ -68,7 +69,7 @@ TEST(StandControllerTest, HoldsTheNominalHeightForTenSeconds) {
   EXPECT_LT(worst_tilt, 0.02);
 }
 
-TEST(StandControllerTest, StandsUpFromACrouch) {
+TEST(DaemonControllerTest, StandsUpFromACrouch) {
   model::Vector12 crouch;
   for (int leg = 0; leg < 4; ++leg) crouch.segment<3>(3 * leg) = model::Vector3(0.0, 1.2, -2.0);
   StandRig rig(crouch);
@@ -79,26 +80,21 @@ TEST(StandControllerTest, StandsUpFromACrouch) {
   EXPECT_NEAR(rig.height(), nominal, 0.005);
 }
 
-TEST(StandControllerTest, FeedForwardIsTheTorqueTheStanceNeeds) {
+TEST(DaemonControllerTest, FeedForwardIsTheTorqueTheStanceNeeds) {
   StandRig rig(model::NominalStanceJoints());
   for (int cycle = 0; cycle < 500; ++cycle) rig.Cycle();
   const model::Vector12& tau = rig.sim().hardware().motor_torques();
-  const model::Vector12& ff = rig.controller().gravity_torques();
+  const model::Vector12 ff(rig.controller().feed_forward().stance.data());
   // The PD adds little on top: the model's statics match the ODE robot's (up to joint friction).
   EXPECT_LT((tau - ff).cwiseAbs().maxCoeff(), 1.0) << "motor " << tau.transpose() << "\nff " << ff.transpose();
   EXPECT_GT(ff.cwiseAbs().maxCoeff(), 5.0);
 }
 
-TEST(StandControllerTest, RefusesANonPositiveDuration) {
-  config::StandUpConfig config;
-  config.duration_s = 0.0;
-  try {
-    StandController controller(Aliengo(), config, model::NominalStanceJoints());
-    FAIL() << "accepted a zero duration";
-  } catch (const std::invalid_argument& error) {
-    EXPECT_STREQ(error.what(),
-                 "stand controller: stand_up.duration_s = 0 is out of range (allowed > 0)");
-  }
+TEST(DaemonControllerTest, StandsBeforeItsFirstStepEnds) {
+  StandRig rig(model::NominalStanceJoints());
+  rig.Cycle();
+  EXPECT_EQ(rig.controller().state().mode, daemon::ControlMode::kStandingUp);
+  EXPECT_FALSE(rig.controller().state().safety.damping);
 }
 
 }  // namespace

@@ -1,0 +1,298 @@
+#include "sim/can_emulator.h"
+
+#include <poll.h>
+#include <time.h>
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <random>
+#include <span>
+#include <sstream>
+#include <stdexcept>
+
+#include <ode/ode.h>
+
+#include "config/config_loader.h"
+#include "hal/can/imu_protocol.h"
+#include "hal/can/mit_protocol.h"
+#include "hal/can/socket_can.h"
+#include "model/robot_model.h"
+#include "sim/scenario.h"
+#include "sim/scenario_runner.h"
+#include "sim/sim_config.h"
+#include "sim/simulation.h"
+
+namespace surefoot::sim {
+namespace {
+
+using std::chrono::nanoseconds;
+namespace can = hal::can;
+
+constexpr nanoseconds kImuPeriod = std::chrono::milliseconds(2);
+constexpr nanoseconds kMaxBacklog = std::chrono::milliseconds(20);
+
+nanoseconds MonotonicNow() {
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  return std::chrono::seconds(now.tv_sec) + nanoseconds(now.tv_nsec);
+}
+
+std::string NeedValue(const std::vector<std::string>& args, std::size_t* i) {
+  if (*i + 1 >= args.size()) throw UsageError(args[*i] + " needs a value");
+  return args[++*i];
+}
+
+template <typename T>
+T ParseNumber(const std::string& flag, const std::string& text) {
+  T value{};
+  const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || result.ec != std::errc() || result.ptr != text.data() + text.size()) {
+    throw UsageError(flag + " " + text + ": not a number");
+  }
+  return value;
+}
+
+// One joint's place on the bus.
+struct Motor {
+  int joint = -1;
+  bool enabled = false;
+};
+
+struct Bus {
+  std::unique_ptr<can::CanSocket> socket;
+  std::uint32_t host_id = 0;
+  std::array<Motor, 256> motors{};  // by motor id (the reply carries it in one byte)
+  std::vector<can::CanFrame> out;
+};
+
+}  // namespace
+
+EmulateOptions ParseEmulateArguments(const std::vector<std::string>& args) {
+  EmulateOptions options;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& flag = args[i];
+    if (flag == "--can") {
+      std::stringstream list(NeedValue(args, &i));
+      for (std::string name; std::getline(list, name, ',');) {
+        if (name.empty()) throw UsageError("--can: an empty interface name");
+        options.interfaces.push_back(name);
+      }
+    } else if (flag == "--scenario") {
+      options.scenario = NeedValue(args, &i);
+    } else if (flag == "--config") {
+      options.config_dir = NeedValue(args, &i);
+    } else if (flag == "--silent-bus") {
+      options.silent_bus = ParseNumber<int>(flag, NeedValue(args, &i));
+      if (options.silent_bus < 0) throw UsageError("--silent-bus: a bus index >= 0");
+    } else if (flag == "--silent-on-signal") {
+      options.silent_on_signal = true;
+    } else if (flag == "--drop-share") {
+      const std::string text = NeedValue(args, &i);
+      options.drop_share = ParseNumber<double>(flag, text);
+      if (!(options.drop_share >= 0.0 && options.drop_share < 1.0)) {
+        throw UsageError("--drop-share " + text + ": out of range (allowed [0, 1))");
+      }
+    } else if (flag == "--seed") {
+      options.seed = ParseNumber<std::uint64_t>(flag, NeedValue(args, &i));
+    } else {
+      throw UsageError("emulate: unknown argument " + flag);
+    }
+  }
+  if (options.interfaces.empty()) throw UsageError("emulate needs --can IFACE[,IFACE...]");
+  return options;
+}
+
+EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bool>& stop,
+                             const std::atomic<int>& toggles, std::ostream& log) {
+  const config::RobotConfig robot = config::LoadRobotConfig(options.config_dir / "robot.yaml");
+  if (options.interfaces.size() != robot.buses.size()) {
+    throw std::runtime_error("emulate: --can names " + std::to_string(options.interfaces.size()) +
+                             " interfaces, but " + robot.source_file.string() + " has " +
+                             std::to_string(robot.buses.size()) + " buses (one interface per bus)");
+  }
+  if (options.silent_bus >= static_cast<int>(robot.buses.size())) {
+    throw std::runtime_error("emulate: --silent-bus " + std::to_string(options.silent_bus) +
+                             " is out of range (allowed 0.." +
+                             std::to_string(robot.buses.size() - 1) + ")");
+  }
+  const SimConfig sim_config = LoadSimConfig(options.config_dir / "sim.yaml");
+  const Scenario scenario = LoadScenario(options.scenario);
+  const model::RobotModel model = model::RobotModel::LoadFromFile(robot.urdf);
+  // The robot lies crouched at the start, as after power-on: the daemon stands it up.
+  model::Vector12 q_crouch;
+  for (int leg = 0; leg < model::kNumLegs; ++leg) {
+    q_crouch.segment<3>(3 * leg) = model::Vector3(0.0, 1.2, -2.6);
+  }
+  Simulation sim(model, sim_config, scenario.terrain, scenario.start, q_crouch, options.seed);
+  SimHardware& hardware = sim.hardware();
+  if (hardware.Init() != hal::TransitionStatus::kOk ||
+      hardware.Configure() != hal::TransitionStatus::kOk ||
+      hardware.Activate() != hal::TransitionStatus::kOk) {
+    throw std::runtime_error("emulate: sim hardware: " + hardware.last_error());
+  }
+  hal::RobotCommand command{};  // every motor disabled until enter-motor-mode: no torque
+  hardware.Write(command);
+
+  std::vector<Bus> buses(robot.buses.size());
+  for (std::size_t b = 0; b < buses.size(); ++b) {
+    can::SocketOptions socket_options;
+    socket_options.error_frames = false;
+    buses[b].socket = std::make_unique<can::CanSocket>(options.interfaces[b], socket_options);
+    buses[b].host_id = static_cast<std::uint32_t>(robot.buses[b].host_id);
+    buses[b].out.reserve(256);
+  }
+  for (int j = 0; j < hal::kNumJoints; ++j) {
+    const config::JointConfig& joint = robot.joints[static_cast<std::size_t>(j)];
+    if (joint.motor_id > 0xFF) {
+      throw std::runtime_error("emulate: joint " + joint.name + ": motor_id " +
+                               std::to_string(joint.motor_id) + " does not fit the reply's byte");
+    }
+    buses[static_cast<std::size_t>(joint.bus)].motors[static_cast<std::size_t>(joint.motor_id)].joint = j;
+  }
+  std::vector<pollfd> fds;
+  for (const Bus& bus : buses) fds.push_back(pollfd{bus.socket->fd(), POLLIN, 0});
+
+  std::mt19937_64 random(options.seed);
+  std::bernoulli_distribution drop(options.drop_share);
+  EmulatorCounters counters;
+  bool silent = options.silent_bus >= 0 && !options.silent_on_signal;
+  int seen_toggles = toggles.load();
+  hal::RobotState state;
+  hardware.Read(&state);
+  std::array<can::CanFrame, can::CanSocket::kMaxBatch> rx{};
+  nanoseconds next_imu = sim.world().time();
+  std::uint8_t imu_counter = 0;
+  const nanoseconds dt = std::chrono::duration_cast<nanoseconds>(
+      std::chrono::duration<double>(sim.world().dt()));
+  nanoseconds origin = MonotonicNow() - sim.world().time();
+  log << "surefoot-sim emulate: ready: " << buses.size() << " buses, scenario " << scenario.name
+      << std::endl;
+
+  // Queues `frame` on `bus` unless the bus is silent or the frame is dropped.
+  auto send = [&](std::size_t b, const can::CanFrame& frame) {
+    if (silent && static_cast<int>(b) == options.silent_bus) {
+      ++counters.frames_silenced;
+    } else if (options.drop_share > 0.0 && drop(random)) {
+      ++counters.frames_dropped;
+    } else {
+      buses[b].out.push_back(frame);
+    }
+  };
+
+  while (!stop.load(std::memory_order_relaxed)) {
+    const int now_toggles = toggles.load(std::memory_order_relaxed);
+    if (now_toggles != seen_toggles && options.silent_bus >= 0) {
+      silent = ((now_toggles - seen_toggles) % 2 != 0) ? !silent : silent;
+      log << "surefoot-sim emulate: bus " << options.silent_bus << (silent ? " silent" : " answering")
+          << std::endl;
+    }
+    seen_toggles = now_toggles;
+
+    // Sleep until a frame comes or the next physics step is due.
+    const nanoseconds due = origin + sim.world().time() + dt - MonotonicNow();
+    const int timeout_ms = static_cast<int>(std::clamp<std::int64_t>(due.count() / 1000000, 0, 5));
+    poll(fds.data(), static_cast<nfds_t>(fds.size()), timeout_ms);
+
+    // Physics up to the wall clock: the motors execute the commands latched so far.
+    nanoseconds target = MonotonicNow() - origin;
+    if (target - sim.world().time() > kMaxBacklog) {
+      const nanoseconds excess = target - sim.world().time() - kMaxBacklog;
+      origin += excess;
+      counters.dropped_sim_time_s += std::chrono::duration<double>(excess).count();
+      target -= excess;
+    }
+    const bool stepped = sim.world().time() + dt <= target;
+    sim.AdvanceTo(target);
+    if (stepped) hardware.Read(&state);
+
+    bool changed = false;
+    for (std::size_t b = 0; b < buses.size(); ++b) {
+      Bus& bus = buses[b];
+      for (;;) {
+        can::BusEvents events;
+        const can::CanSocket::Result got = bus.socket->Receive(rx, &events);
+        if (got.count == 0) break;
+        counters.frames_received += got.count;
+        for (std::size_t i = 0; i < got.count; ++i) {
+          const can::CanFrame& frame = rx[i];
+          if (frame.extended || frame.remote || frame.id > 0xFF || bus.motors[frame.id].joint < 0) {
+            ++counters.ignored;
+            continue;
+          }
+          Motor& motor = bus.motors[frame.id];
+          const auto j = static_cast<std::size_t>(motor.joint);
+          const config::JointConfig& joint = robot.joints[j];
+          const config::MotorModel& mm = robot.motor_models[static_cast<std::size_t>(joint.motor_model)];
+          const can::CommandFrame decoded = can::DecodeCommand(frame, mm);
+          if (decoded.status != can::FrameStatus::kOk) {
+            ++counters.ignored;
+            continue;
+          }
+          const double d = joint.direction;
+          const double n = mm.gear_ratio;
+          hal::JointCommand& c = command.joints[j];
+          switch (decoded.special) {
+            case can::SpecialCommand::kEnterMotorMode: motor.enabled = true; ++counters.specials; break;
+            case can::SpecialCommand::kExitMotorMode: motor.enabled = false; ++counters.specials; break;
+            case can::SpecialCommand::kSetZero: ++counters.specials; break;
+            case can::SpecialCommand::kNone:
+              ++counters.commands;
+              if (motor.enabled) {
+                const can::MotorCommand& m = decoded.command;
+                c.mode = hal::CommandMode::kPd;
+                c.position = d * m.position / n + joint.zero_offset;
+                c.velocity = d * m.velocity / n;
+                c.kp = m.kp * n * n;
+                c.kd = m.kd * n * n;
+                c.torque = d * n * m.torque;
+              }
+              break;
+          }
+          if (!motor.enabled) c = hal::JointCommand{};
+          changed = true;
+          const hal::JointState& js = state.joints[j];
+          can::MotorReply reply;
+          reply.position = d * (js.position - joint.zero_offset) * n;
+          reply.velocity = d * js.velocity * n;
+          reply.torque = d * js.torque / n;
+          reply.temperature = js.temperature;
+          reply.voltage = 24.0;
+          send(b, can::EncodeReply(static_cast<std::uint8_t>(frame.id), bus.host_id, reply, mm,
+                                   can::ReplyFormat::kTemperatureError));
+          ++counters.replies_sent;
+        }
+      }
+    }
+    if (changed) hardware.Write(command);
+
+    if (sim.world().time() >= next_imu) {
+      next_imu = sim.world().time() + kImuPeriod;
+      can::ImuSample sample;
+      sample.quaternion_WB = state.imu.quaternion_WB;
+      sample.gyro_B = state.imu.gyro_B;
+      sample.accel_B = state.imu.accel_B;
+      for (const can::CanFrame& frame : can::EncodeImuSample(
+               sample, imu_counter++, static_cast<std::uint32_t>(robot.imu.base_id))) {
+        send(static_cast<std::size_t>(robot.imu.bus), frame);
+      }
+      ++counters.imu_samples;
+    }
+    for (Bus& bus : buses) {
+      std::span<const can::CanFrame> pending(bus.out);
+      while (!pending.empty()) {
+        const can::CanSocket::Result sent = bus.socket->Send(pending);
+        pending = pending.subspan(sent.count);
+        if (sent.status != can::IoStatus::kOk) break;  // a full queue: the bus loses them
+      }
+      bus.out.clear();
+    }
+  }
+  hardware.Deactivate();
+  counters.sim_time_s = std::chrono::duration<double>(sim.world().time()).count();
+  return counters;
+}
+
+}  // namespace surefoot::sim

@@ -1,0 +1,36 @@
+#include "sim/daemon_controller.h"
+
+namespace surefoot::sim {
+
+DaemonController::DaemonController(const model::RobotModel& model,
+                                   const config::RobotConfig& robot,
+                                   const config::ControllerConfig& controller,
+                                   double gravity_mps2, const daemon::DaemonConfig& daemon)
+    : robot_(robot),
+      controller_(controller),
+      daemon_(daemon),
+      feed_forward_{daemon::CalcStandingGravityTorques(model, robot.nominal_stance, gravity_mps2),
+                    daemon::CalcStandingGravityTorques(model, daemon.sit_pose, gravity_mps2)},
+      periods_(daemon::PeriodsOf(controller.loops, daemon)) {
+  cycle_.emplace(robot_, controller_, daemon_, feed_forward_);  // validates now
+}
+
+void DaemonController::Reset(const hal::RobotState& /*state*/) {
+  scheduler_.reset();
+  cycle_.emplace(robot_, controller_, daemon_, feed_forward_);
+  sequencer_.emplace(daemon_.stand_on_start);
+  // A fixed planning latency keeps runs repeatable bit for bit.
+  scheduler_.emplace(*cycle_, periods_, nullptr, &*sequencer_, std::chrono::nanoseconds(0));
+}
+
+void DaemonController::Step(std::chrono::nanoseconds t, const hal::RobotState& state,
+                            hal::RobotCommand* command) {
+  *command = scheduler_->Tick(t, state).command;
+}
+
+std::unique_ptr<Controller> MakeDaemonController(const ControllerContext& context) {
+  return std::make_unique<DaemonController>(context.model, context.robot, context.controller,
+                                            context.gravity_mps2);
+}
+
+}  // namespace surefoot::sim

@@ -1,0 +1,59 @@
+#pragma once
+/// @file
+/// The daemon's controller assembly as a lock-step sim::Controller (library surefoot::sim_daemon,
+/// which bridges sim/ and daemon/; the sim library itself knows no daemon): RtCycle (safety
+/// supervisor, staged stand-up with gravity feed-forward, sit-down, damping) with the daemon's
+/// Sequencer on the supervisor slot, run by daemon::LockStepScheduler in simulated time, so that a
+/// headless run uses the same components as surefootd.
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string_view>
+
+#include "config/controller_config.h"
+#include "config/robot_config.h"
+#include "daemon/daemon_config.h"
+#include "daemon/lockstep_scheduler.h"
+#include "daemon/rt_cycle.h"
+#include "daemon/sequencer.h"
+#include "model/robot_model.h"
+#include "sim/controller.h"
+#include "sim/scenario_runner.h"
+
+namespace surefoot::sim {
+
+/// An identity (non-copyable).
+class DaemonController final : public Controller {
+ public:
+  /// Computes the stance and sit-pose feed-forward from `model` (gravity `gravity_mps2`). Throws
+  /// std::invalid_argument as daemon::RtCycle does for an invalid configuration.
+  DaemonController(const model::RobotModel& model, const config::RobotConfig& robot,
+                   const config::ControllerConfig& controller, double gravity_mps2,
+                   const daemon::DaemonConfig& daemon = {});
+
+  /// Starts a fresh controller (damping, then the stand-up the Sequencer asks for at once).
+  void Reset(const hal::RobotState& state) override;
+  void Step(std::chrono::nanoseconds t, const hal::RobotState& state,
+            hal::RobotCommand* command) override;
+  std::string_view name() const override { return "daemon"; }
+
+  /// The rt cycle's state after the last Step. Precondition: Reset was called.
+  const daemon::DaemonState& state() const { return scheduler_->state(); }
+  const daemon::StandTorques& feed_forward() const { return feed_forward_; }
+
+ private:
+  config::RobotConfig robot_;
+  config::ControllerConfig controller_;
+  daemon::DaemonConfig daemon_;
+  daemon::StandTorques feed_forward_;
+  daemon::SchedulerPeriods periods_;
+  std::optional<daemon::RtCycle> cycle_;
+  std::optional<daemon::Sequencer> sequencer_;
+  std::optional<daemon::LockStepScheduler> scheduler_;
+};
+
+/// The ControllerFactory of `surefoot-sim run` (--controller daemon): a DaemonController.
+std::unique_ptr<Controller> MakeDaemonController(const ControllerContext& context);
+
+}  // namespace surefoot::sim

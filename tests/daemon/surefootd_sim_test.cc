@@ -1,0 +1,118 @@
+// surefootd --hal sim as a process: READY=1 on the test's own NOTIFY_SOCKET, the ODE robot stands up
+// and holds the nominal stance (read from the shared-memory state segment), and SIGTERM sits it down,
+// ends in damping and exits 0.
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "config/config_loader.h"
+#include "daemon/daemon_config.h"
+#include "daemon/shm_state.h"
+#include "tests/daemon/child_process.h"
+#include "tests/daemon/notify_socket.h"
+
+namespace surefoot::daemon {
+namespace {
+
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+
+// Largest |measured - pose| over the joints, rad (infinity if one is not finite).
+double MaxDeviation(const DaemonState& state, const JointArray& pose) {
+  double worst = 0.0;
+  for (std::size_t j = 0; j < pose.size(); ++j) {
+    const double d = std::abs(state.measured.joints[j].position - pose[j]);
+    worst = std::isfinite(d) ? std::max(worst, d) : INFINITY;
+  }
+  return worst;
+}
+
+// Angle between the trunk's z axis and the vertical, rad, from the IMU's quaternion.
+double Tilt(const DaemonState& state) {
+  const auto& q = state.measured.imu.quaternion_WB;  // (w, x, y, z)
+  const double zz = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);
+  return std::acos(std::clamp(zz, -1.0, 1.0));
+}
+
+template <typename Predicate>
+bool Eventually(Predicate done, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(milliseconds(5));
+  }
+  return true;
+}
+
+TEST(SurefootdSimTest, StandsUpHoldsTheStanceAndSitsDownOnSigterm) {
+  const config::RobotConfig robot = config::LoadRobotConfig("config/robot.yaml");
+  const JointArray sit_pose = DaemonConfig{}.sit_pose;
+  testing::NotifySocket notify;
+  ASSERT_TRUE(notify.ok());
+  const std::string segment = "/surefoot-test-sim-" + std::to_string(getpid());
+  surefoot::testing::ChildProcess daemon(
+      SUREFOOTD,
+      {"--hal", "sim", "--scenario", "config/scenarios/flat.yaml", "--rt-priority", "0",
+       "--rt-cpu", "-1", "--mpc-priority", "0", "--mpc-cpu", "-1", "--no-lock-memory",
+       "--state-segment", segment},
+      "/tmp/surefootd_sim_test-" + std::to_string(getpid()) + ".log");
+  ASSERT_GT(daemon.pid(), 0);
+
+  bool ready = false;
+  for (int i = 0; i < 60 && !ready; ++i) {
+    const std::optional<std::string> message = notify.Receive(milliseconds(500));
+    ready = message && message->find("READY=1") != std::string::npos;
+    ASSERT_TRUE(daemon.running()) << daemon.Log();
+  }
+  ASSERT_TRUE(ready) << "no READY=1 within 30 s:\n" << daemon.Log();
+
+  const ShmStateReader reader(segment);
+  DaemonState state;
+  reader.Read(&state);
+  EXPECT_GT(MaxDeviation(state, robot.nominal_stance), 0.3) << "the robot starts crouched";
+  ASSERT_TRUE(Eventually(
+      [&] {
+        reader.Read(&state);
+        return state.mode == ControlMode::kStanding;
+      },
+      seconds(30)))
+      << "mode " << ToString(state.mode) << "\n" << daemon.Log();
+  std::this_thread::sleep_for(seconds(1));  // holding
+  reader.Read(&state);
+  EXPECT_EQ(state.mode, ControlMode::kStanding);
+  EXPECT_FALSE(state.safety.damping) << DescribeFaults(state.safety.faults);
+  EXPECT_LT(MaxDeviation(state, robot.nominal_stance), 0.05);
+  EXPECT_LT(Tilt(state), 0.05);
+  EXPECT_NEAR(state.measured.imu.accel_B[2], 9.81, 0.5);
+
+  daemon.Signal(SIGTERM);
+  bool saw_sitting = false;
+  Eventually(
+      [&] {
+        reader.Read(&state);
+        saw_sitting = saw_sitting || state.mode == ControlMode::kSittingDown;
+        return !daemon.running();
+      },
+      seconds(30));
+  EXPECT_EQ(daemon.Wait(seconds(5)), 0) << daemon.Log();
+  EXPECT_TRUE(saw_sitting);
+  // The segment stays mapped here after the daemon removed it: its last state is the last cycle's.
+  reader.Read(&state);
+  EXPECT_EQ(state.mode, ControlMode::kDamping);
+  EXPECT_FALSE(state.safety.damping) << "a fault, not the sit-down: "
+                                     << DescribeFaults(state.safety.faults);
+  EXPECT_LT(MaxDeviation(state, sit_pose), MaxDeviation(state, robot.nominal_stance));
+  EXPECT_NE(daemon.Log().find("surefootd: damping"), std::string::npos) << daemon.Log();
+}
+
+}  // namespace
+}  // namespace surefoot::daemon

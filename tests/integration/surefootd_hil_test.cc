@@ -1,0 +1,262 @@
+// Hardware in the loop over vcan0..vcan3: surefootd --hal can against surefoot-sim emulate (the ODE
+// robot behind the MIT motor protocol). The daemon stands the emulated robot up and holds it; a bus
+// that goes silent makes it damp and report the fault; garbage frames on a bus are counted and
+// ignored; SIGTERM sits the robot down. Timeouts are generous (the VM is several times slower than
+// this machine and has one CPU); nothing here asserts timing.
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "config/config_loader.h"
+#include "daemon/daemon_config.h"
+#include "daemon/shm_state.h"
+#include "hal/can/can_frame.h"
+#include "hal/can/socket_can.h"
+#include "tests/daemon/child_process.h"
+#include "tests/daemon/notify_socket.h"
+#include "tests/hal_can/vcan.h"
+
+namespace surefoot::daemon {
+namespace {
+
+namespace fs = std::filesystem;
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+using surefoot::testing::ChildProcess;
+
+const std::vector<std::string> kBuses{"vcan0", "vcan1", "vcan2", "vcan3"};
+
+#define NEED_ALL_VCAN()                                 \
+  do {                                                  \
+    for (const std::string& bus : kBuses) SUREFOOT_NEED_VCAN(bus); \
+  } while (0)
+
+template <typename Predicate>
+bool Eventually(Predicate done, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  return true;
+}
+
+double MaxDeviation(const DaemonState& state, const JointArray& pose) {
+  double worst = 0.0;
+  for (std::size_t j = 0; j < pose.size(); ++j) {
+    const double d = std::abs(state.measured.joints[j].position - pose[j]);
+    worst = std::isfinite(d) ? std::max(worst, d) : INFINITY;
+  }
+  return worst;
+}
+
+// A config folder whose robot.yaml puts the four buses on vcan0..vcan3.
+fs::path MakeConfig() {
+  const fs::path dir = fs::temp_directory_path() / ("surefoot-hil-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  for (const char* file : {"aliengo.urdf", "controller.yaml", "sim.yaml"}) {
+    fs::copy_file(fs::path("config") / file, dir / file, fs::copy_options::overwrite_existing);
+  }
+  std::ifstream in("config/robot.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string yaml = std::regex_replace(text.str(), std::regex("interface: can([0-3])"),
+                                              "interface: vcan$1");
+  std::ofstream(dir / "robot.yaml") << yaml;
+  return dir;
+}
+
+// The emulator and the daemon on the vcan buses; the robot standing once Start returned true.
+class HilRig {
+ public:
+  explicit HilRig(const std::vector<std::string>& emulator_flags)
+      : config_(MakeConfig()),
+        segment_("/surefoot-test-hil-" + std::to_string(getpid())) {
+    std::vector<std::string> args{"emulate", "--can", "vcan0,vcan1,vcan2,vcan3", "--config",
+                                  config_.string()};
+    args.insert(args.end(), emulator_flags.begin(), emulator_flags.end());
+    emulator_.emplace(SUREFOOT_SIM, args, log_base() + "-emulator.log");
+  }
+  ~HilRig() {
+    daemon_.reset();
+    if (emulator_) emulator_->Signal(SIGTERM);
+    if (emulator_) emulator_->Wait(seconds(10));
+    fs::remove_all(config_);
+  }
+
+  // Starts the daemon once the emulator is ready; waits for READY=1 and the stance.
+  ::testing::AssertionResult Start() {
+    if (!Eventually([&] { return emulator_->Log().find("emulate: ready") != std::string::npos ||
+                                 !emulator_->running(); },
+                    seconds(60)) ||
+        !emulator_->running()) {
+      return ::testing::AssertionFailure() << "emulator not ready:\n" << emulator_->Log();
+    }
+    daemon_.emplace(SUREFOOTD,
+                    std::vector<std::string>{"--hal", "can", "--config", config_.string(),
+                                             "--rt-priority", "0", "--rt-cpu", "-1",
+                                             "--mpc-priority", "0", "--mpc-cpu", "-1",
+                                             "--no-lock-memory", "--state-segment", segment_},
+                    log_base() + "-surefootd.log");
+    bool ready = false;
+    for (int i = 0; i < 120 && !ready && daemon_->running(); ++i) {
+      const std::optional<std::string> message = notify_.Receive(milliseconds(500));
+      ready = message && message->find("READY=1") != std::string::npos;
+    }
+    if (!ready) return ::testing::AssertionFailure() << "no READY=1:\n" << Logs();
+    reader_.emplace(segment_);
+    DaemonState state;
+    if (!Eventually([&] {
+          reader_->Read(&state);
+          return state.mode == ControlMode::kStanding || state.safety.damping;
+        },
+                    seconds(60)) ||
+        state.mode != ControlMode::kStanding) {
+      return ::testing::AssertionFailure()
+             << "not standing: " << ToString(state.mode) << ", faults "
+             << DescribeFaults(state.safety.faults) << "\n" << Logs();
+    }
+    return ::testing::AssertionSuccess();
+  }
+
+  DaemonState State() const {
+    DaemonState state;
+    reader_->Read(&state);
+    return state;
+  }
+  ChildProcess& daemon() { return *daemon_; }
+  ChildProcess& emulator() { return *emulator_; }
+  std::string Logs() const {
+    return "--- surefootd:\n" + (daemon_ ? daemon_->Log() : std::string()) +
+           "--- emulator:\n" + emulator_->Log();
+  }
+  // SIGTERM to the daemon; true if it exited 0 within a minute. `saw_sitting`: the sit-down ran.
+  bool Stop(bool* saw_sitting) {
+    daemon_->Signal(SIGTERM);
+    *saw_sitting = false;
+    Eventually(
+        [&] {
+          *saw_sitting = *saw_sitting || State().mode == ControlMode::kSittingDown;
+          return !daemon_->running();
+        },
+        seconds(60));
+    return daemon_->Wait(seconds(1)) == std::optional<int>(0);
+  }
+
+ private:
+  static std::string log_base() {
+    return (fs::temp_directory_path() / ("surefoot-hil-" + std::to_string(getpid()))).string();
+  }
+
+  fs::path config_;
+  std::string segment_;
+  testing::NotifySocket notify_;
+  std::optional<ChildProcess> emulator_;
+  std::optional<ChildProcess> daemon_;
+  std::optional<ShmStateReader> reader_;
+};
+
+TEST(SurefootdHilTest, StandsTheEmulatedRobotUpHoldsItAndSitsDownOnSigterm) {
+  NEED_ALL_VCAN();
+  HilRig rig({});
+  ASSERT_TRUE(rig.Start());
+  const config::RobotConfig robot = config::LoadRobotConfig("config/robot.yaml");
+  std::this_thread::sleep_for(seconds(2));  // holding
+  DaemonState state = rig.State();
+  EXPECT_EQ(state.mode, ControlMode::kStanding) << rig.Logs();
+  EXPECT_FALSE(state.safety.damping) << DescribeFaults(state.safety.faults);
+  EXPECT_LT(MaxDeviation(state, robot.nominal_stance), 0.1) << rig.Logs();
+  EXPECT_TRUE(state.measured.imu.valid);
+  EXPECT_NEAR(state.measured.imu.accel_B[2], 9.81, 1.0);
+
+  bool saw_sitting = false;
+  EXPECT_TRUE(rig.Stop(&saw_sitting)) << rig.Logs();
+  EXPECT_TRUE(saw_sitting);
+  state = rig.State();  // the last cycle's state: the segment stays mapped here
+  EXPECT_EQ(state.mode, ControlMode::kDamping);
+  EXPECT_FALSE(state.safety.damping) << DescribeFaults(state.safety.faults);
+  EXPECT_LT(MaxDeviation(state, DaemonConfig{}.sit_pose),
+            MaxDeviation(state, robot.nominal_stance));
+}
+
+TEST(SurefootdHilTest, ASilentBusMakesTheDaemonDampAndReportTheFault) {
+  NEED_ALL_VCAN();
+  HilRig rig({"--silent-bus", "2", "--silent-on-signal"});
+  ASSERT_TRUE(rig.Start());
+  rig.emulator().Signal(SIGUSR1);  // bus 2 (vcan2, the RR leg: joints 6..8) goes silent
+  DaemonState state;
+  ASSERT_TRUE(Eventually(
+      [&] {
+        state = rig.State();
+        return state.safety.damping;
+      },
+      seconds(30)))
+      << rig.Logs();
+  EXPECT_EQ(state.mode, ControlMode::kDamping);
+  EXPECT_NE(state.safety.faults & (FaultBit(Fault::kJointNotReporting) | FaultBit(Fault::kReadError)),
+            0u)
+      << DescribeFaults(state.safety.faults);
+  if (state.safety.reason == Fault::kJointNotReporting) {
+    EXPECT_GE(state.safety.reason_joint, 6);
+    EXPECT_LE(state.safety.reason_joint, 8);
+  }
+  EXPECT_TRUE(Eventually([&] { return rig.daemon().Log().find("(fault: ") != std::string::npos; },
+                         seconds(10)))
+      << rig.Logs();
+  bool saw_sitting = false;
+  EXPECT_TRUE(rig.Stop(&saw_sitting)) << rig.Logs();
+  EXPECT_FALSE(saw_sitting) << "a latched fault damps; it does not sit down";
+}
+
+TEST(SurefootdHilTest, GarbageFramesAreCountedAndIgnored) {
+  NEED_ALL_VCAN();
+  HilRig rig({});
+  ASSERT_TRUE(rig.Start());
+  // Frames no motor or IMU sends: a short frame on the host id, unknown ids, extended and remote
+  // frames. The emulator ignores them too (no motor has these ids).
+  hal::can::CanSocket socket("vcan1");
+  constexpr int kRounds = 100;
+  std::vector<hal::can::CanFrame> garbage;
+  for (int i = 0; i < kRounds; ++i) {
+    garbage.push_back(hal::can::CanFrame{0x000, 3, false, false, {1, 2, 3}});
+    garbage.push_back(hal::can::CanFrame{0x7F0, 8, false, false, {0xFF, 0, 0, 0, 0, 0, 0, 0xAA}});
+    garbage.push_back(hal::can::CanFrame{0x1ABCDE, 8, true, false, {}});
+  }
+  int sent = 0;
+  for (std::size_t i = 0; i < garbage.size(); i += 30) {
+    const std::size_t n = std::min<std::size_t>(30, garbage.size() - i);
+    sent += static_cast<int>(
+        socket.Send(std::span<const hal::can::CanFrame>(garbage.data() + i, n)).count);
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  ASSERT_EQ(sent, 3 * kRounds);
+  std::this_thread::sleep_for(seconds(1));
+  const DaemonState state = rig.State();
+  EXPECT_EQ(state.mode, ControlMode::kStanding) << rig.Logs();
+  EXPECT_FALSE(state.safety.damping) << DescribeFaults(state.safety.faults);
+
+  bool saw_sitting = false;
+  ASSERT_TRUE(rig.Stop(&saw_sitting)) << rig.Logs();
+  std::smatch match;
+  const std::string log = rig.daemon().Log();
+  ASSERT_TRUE(std::regex_search(log, match, std::regex("bus vcan1: .*garbage ([0-9]+)"))) << log;
+  EXPECT_EQ(std::stoi(match[1]), sent) << log;
+  ASSERT_TRUE(std::regex_search(log, match, std::regex("bus vcan0: .*garbage ([0-9]+)"))) << log;
+  EXPECT_EQ(std::stoi(match[1]), 0) << log;
+}
+
+}  // namespace
+}  // namespace surefoot::daemon
