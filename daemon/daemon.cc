@@ -101,7 +101,12 @@ void Daemon::ReportChanges() {
   if (state.mode == reported_mode_ && state.safety.faults == reported_faults_) return;
   reported_mode_ = state.mode;
   reported_faults_ = state.safety.faults;
-  const std::string line = DescribeState(state);
+  std::string line = DescribeState(state);
+  // The hardware's own word on a fault (which bus, joint, call): what an operator needs first.
+  if (state.safety.damping) {
+    const std::string why = hardware_.last_error();
+    if (!why.empty()) line += "; hal: " + why;
+  }
   std::fprintf(stderr, "surefootd: %s\n", line.c_str());
   NotifyStatus(line);
 }

@@ -133,7 +133,10 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
       hardware.Activate() != hal::TransitionStatus::kOk) {
     throw std::runtime_error("emulate: sim hardware: " + hardware.last_error());
   }
-  hal::RobotCommand command{};  // every motor disabled until enter-motor-mode: no torque
+  // A motor outside motor mode brakes with its phases shorted (damping, the motor model's default
+  // kd), as the Aliengo's do unpowered; no stiffness, so the crouched robot settles onto its belly.
+  hal::RobotCommand command{};
+  for (hal::JointCommand& joint : command.joints) joint.mode = hal::CommandMode::kDamping;
   hardware.Write(command);
 
   std::vector<Bus> buses(robot.buses.size());
@@ -182,6 +185,18 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
     }
   };
 
+  auto flush = [&] {
+    for (Bus& bus : buses) {
+      std::span<const can::CanFrame> pending(bus.out);
+      while (!pending.empty()) {
+        const can::CanSocket::Result sent = bus.socket->Send(pending);
+        pending = pending.subspan(sent.count);
+        if (sent.status != can::IoStatus::kOk) break;  // a full queue: the bus loses them
+      }
+      bus.out.clear();
+    }
+  };
+
   while (!stop.load(std::memory_order_relaxed)) {
     const int now_toggles = toggles.load(std::memory_order_relaxed);
     if (now_toggles != seen_toggles && options.silent_bus >= 0) {
@@ -193,20 +208,9 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
 
     // Sleep until a frame comes or the next physics step is due.
     const nanoseconds due = origin + sim.world().time() + dt - MonotonicNow();
-    const int timeout_ms = static_cast<int>(std::clamp<std::int64_t>(due.count() / 1000000, 0, 5));
-    poll(fds.data(), static_cast<nfds_t>(fds.size()), timeout_ms);
-
-    // Physics up to the wall clock: the motors execute the commands latched so far.
-    nanoseconds target = MonotonicNow() - origin;
-    if (target - sim.world().time() > kMaxBacklog) {
-      const nanoseconds excess = target - sim.world().time() - kMaxBacklog;
-      origin += excess;
-      counters.dropped_sim_time_s += std::chrono::duration<double>(excess).count();
-      target -= excess;
-    }
-    const bool stepped = sim.world().time() + dt <= target;
-    sim.AdvanceTo(target);
-    if (stepped) hardware.Read(&state);
+    const std::int64_t wait_ns = std::clamp<std::int64_t>(due.count(), 0, 5000000);
+    const timespec timeout{0, static_cast<long>(wait_ns)};
+    ppoll(fds.data(), static_cast<nfds_t>(fds.size()), &timeout, nullptr);
 
     bool changed = false;
     for (std::size_t b = 0; b < buses.size(); ++b) {
@@ -251,7 +255,7 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
               }
               break;
           }
-          if (!motor.enabled) c = hal::JointCommand{};
+          if (!motor.enabled) c = hal::JointCommand{hal::CommandMode::kDamping, 0.0, 0.0, 0.0, 0.0, 0.0};
           changed = true;
           const hal::JointState& js = state.joints[j];
           can::MotorReply reply;
@@ -267,6 +271,23 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
       }
     }
     if (changed) hardware.Write(command);
+    flush();  // the replies go out before any physics runs, as a motor answers at once
+
+    // Physics up to the wall clock: the motors execute the commands latched so far.
+    // One physics step at a time between socket reads, so that a reply never waits for a batch
+    // of steps; a machine too slow for real time drops the backlog instead.
+    nanoseconds target = MonotonicNow() - origin;
+    if (target - sim.world().time() > kMaxBacklog) {
+      const nanoseconds excess = target - sim.world().time() - kMaxBacklog;
+      origin += excess;
+      counters.dropped_sim_time_s += std::chrono::duration<double>(excess).count();
+      target -= excess;
+    }
+    if (sim.world().time() + dt <= target) {
+      sim.Step();
+      hardware.Read(&state);
+    }
+
 
     if (sim.world().time() >= next_imu) {
       next_imu = sim.world().time() + kImuPeriod;
@@ -280,16 +301,12 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
       }
       ++counters.imu_samples;
     }
-    for (Bus& bus : buses) {
-      std::span<const can::CanFrame> pending(bus.out);
-      while (!pending.empty()) {
-        const can::CanSocket::Result sent = bus.socket->Send(pending);
-        pending = pending.subspan(sent.count);
-        if (sent.status != can::IoStatus::kOk) break;  // a full queue: the bus loses them
-      }
-      bus.out.clear();
-    }
+    flush();
   }
+  const RobotTruth& truth = sim.robot().truth();
+  counters.trunk_height_m = truth.X_WB.translation().z();
+  counters.trunk_tilt_deg =
+      std::acos(std::clamp(truth.X_WB.linear()(2, 2), -1.0, 1.0)) * 180.0 / 3.14159265358979;
   hardware.Deactivate();
   counters.sim_time_s = std::chrono::duration<double>(sim.world().time()).count();
   return counters;

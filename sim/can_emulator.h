@@ -52,6 +52,8 @@ struct EmulatorCounters {
   std::uint64_t imu_samples = 0;
   double sim_time_s = 0.0;
   double dropped_sim_time_s = 0.0;   ///< backlog dropped where physics could not keep up
+  double trunk_height_m = 0.0;       ///< ground truth at the end: trunk origin above z = 0
+  double trunk_tilt_deg = 0.0;       ///< and its z axis from the vertical
 };
 
 /// Runs until `stop` becomes true. Each change of `toggles` (a count of SIGUSR1) toggles the silent

@@ -61,7 +61,8 @@ int Emulate(const std::vector<std::string>& args) {
               << " mode frames, " << c.ignored << " ignored), " << c.replies_sent << " replies, "
               << c.imu_samples << " IMU samples, " << c.frames_dropped << " dropped, "
               << c.frames_silenced << " silenced; " << c.dropped_sim_time_s
-              << " s of physics backlog dropped\n";
+              << " s of physics backlog dropped; trunk at " << c.trunk_height_m << " m, tilt "
+              << c.trunk_tilt_deg << " deg\n";
   } catch (const std::exception& error) {
     std::cerr << "surefoot-sim emulate: " << error.what() << "\n";
     return 1;

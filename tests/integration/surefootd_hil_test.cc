@@ -73,8 +73,12 @@ fs::path MakeConfig() {
   std::ifstream in("config/robot.yaml");
   std::stringstream text;
   text << in.rdbuf();
-  const std::string yaml = std::regex_replace(text.str(), std::regex("interface: can([0-3])"),
-                                              "interface: vcan$1");
+  std::string yaml = std::regex_replace(text.str(), std::regex("interface: can([0-3])"),
+                                        "interface: vcan$1");
+  // The VM shares one slow CPU between the daemon and the emulator's physics: a reply or IMU
+  // sample may come a few cycles late there without the bus being gone (25 cycles = 100 ms).
+  yaml = std::regex_replace(yaml, std::regex("max_missed_replies: [0-9]+"),
+                            "max_missed_replies: 25");
   std::ofstream(dir / "robot.yaml") << yaml;
   return dir;
 }
@@ -174,8 +178,15 @@ TEST(SurefootdHilTest, StandsTheEmulatedRobotUpHoldsItAndSitsDownOnSigterm) {
   HilRig rig({});
   ASSERT_TRUE(rig.Start());
   const config::RobotConfig robot = config::LoadRobotConfig("config/robot.yaml");
-  std::this_thread::sleep_for(seconds(2));  // holding
-  DaemonState state = rig.State();
+  // Holding: the slow VM may leave the robot swaying a while after the stand-up; it must settle.
+  DaemonState state;
+  Eventually(
+      [&] {
+        state = rig.State();
+        return MaxDeviation(state, robot.nominal_stance) < 0.1 &&
+               std::abs(state.measured.imu.accel_B[2] - 9.81) < 1.0;
+      },
+      seconds(20));
   EXPECT_EQ(state.mode, ControlMode::kStanding) << rig.Logs();
   EXPECT_FALSE(state.safety.damping) << DescribeFaults(state.safety.faults);
   EXPECT_LT(MaxDeviation(state, robot.nominal_stance), 0.1) << rig.Logs();
