@@ -20,6 +20,11 @@ if(TARGET surefoot_daemon)
   surefoot_add_benchmark(bench_jitter SOURCES bench_jitter.cc DEPS surefoot::daemon)
 endif()
 
+# mpc: one real-time SQP iteration of the 67-stage crawl MPC (median, p99).
+if(TARGET surefoot_mpc_sqp)
+  surefoot_add_benchmark(bench_mpc SOURCES bench_mpc.cc DEPS surefoot::mpc_sqp)
+endif()
+
 # sim: real-time factor of the plank scenario with the robot standing (QuickStep and dWorldStep).
 if(TARGET surefoot_sim_daemon)
   surefoot_add_benchmark(bench_sim SOURCES bench_sim.cc DEPS surefoot::sim_daemon)

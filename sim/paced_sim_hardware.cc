@@ -1,6 +1,5 @@
 #include "sim/paced_sim_hardware.h"
 
-#include <ode/ode.h>
 #include <time.h>
 
 #include <cstdlib>
@@ -31,10 +30,6 @@ hal::TransitionStatus PacedSimHardware::Configure() {
 }
 
 hal::CycleStatus PacedSimHardware::Read(hal::RobotState* state) {
-  // ODE's collision code needs its data on every thread that steps a world (the rt thread is not
-  // the one that built it).
-  thread_local const bool ode_thread_ready = dAllocateODEDataForThread(dAllocateMaskAll) != 0;
-  if (!ode_thread_ready) std::abort();
   if (sim_.hardware().lifecycle() != hal::Lifecycle::kUnconfigured) {
     std::chrono::nanoseconds target = clock_() - origin_;
     const std::chrono::nanoseconds behind = target - sim_.world().time();

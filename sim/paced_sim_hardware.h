@@ -36,7 +36,7 @@ class PacedSimHardware final : public hal::Hardware {
   hal::TransitionStatus Configure() override;
   hal::TransitionStatus Activate() override { return sim_.hardware().Activate(); }
   hal::TransitionStatus Deactivate() override { return sim_.hardware().Deactivate(); }
-  /// Real-time apart from ODE's own per-thread data, allocated by the first Read on a thread.
+  /// Real-time apart from ODE's own per-thread data, allocated by the first step on a thread.
   hal::CycleStatus Read(hal::RobotState* state) override;
   hal::CycleStatus Write(const hal::RobotCommand& command) override {
     return sim_.hardware().Write(command);

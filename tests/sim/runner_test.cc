@@ -1,14 +1,14 @@
 // surefoot-sim's command line and the scenario runner: arguments, exit codes, a clean stop, the
 // files a run writes, determinism, fall detection.
 
+#include <gtest/gtest.h>
+
 #include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "sim/daemon_controller.h"
 #include "sim/scenario_runner.h"
@@ -64,7 +64,8 @@ RunOptions FlatRun(const fs::path& out, double duration_s, std::uint64_t seed) {
 TEST(RunnerTest, HelpPrintsTheUsageAndSucceeds) {
   const Cli cli = RunCli({"--help"});
   EXPECT_EQ(cli.code, 0);
-  EXPECT_NE(cli.out.find("usage: surefoot-sim run SCENARIO [--seed N] [--out DIR]"), std::string::npos);
+  EXPECT_NE(cli.out.find("usage: surefoot-sim run SCENARIO [--seed N] [--out DIR]"),
+            std::string::npos);
 }
 
 TEST(RunnerTest, NoCommandIsABadArgument) {
@@ -94,7 +95,8 @@ TEST(RunnerTest, MissingScenarioIsABadArgument) {
 TEST(RunnerTest, UnknownControllerIsABadArgument) {
   const Cli cli = RunCli({"run", kFlat.string(), "--controller", "trot"});
   EXPECT_EQ(cli.code, 2);
-  EXPECT_NE(cli.err.find("--controller trot: unknown (allowed: daemon)"), std::string::npos) << cli.err;
+  EXPECT_NE(cli.err.find("--controller trot: unknown (allowed: daemon)"), std::string::npos)
+      << cli.err;
 }
 
 TEST(RunnerTest, BadScenarioFileExitsOneWithTheLoadersMessage) {
@@ -130,9 +132,9 @@ TEST(RunnerTest, StopFlagEndsTheRunCleanlyWithWhatWasRecorded) {
 TEST(RunnerTest, InterruptedCommandLineExitsWith130AndWritesMetrics) {
   const fs::path dir = TempDir("interrupted");
   std::atomic<bool> stop{true};
-  const Cli cli = RunCli({"run", kFlat.string(), "--out", dir.string(), "--config",
-                          kConfig.string(), "--quiet"},
-                         &stop);
+  const Cli cli = RunCli(
+      {"run", kFlat.string(), "--out", dir.string(), "--config", kConfig.string(), "--quiet"},
+      &stop);
   EXPECT_EQ(cli.code, 130);
   EXPECT_TRUE(fs::exists(dir / "metrics.json"));
   EXPECT_NE(cli.out.find("flat: interrupted after 0.000 s"), std::string::npos) << cli.out;
@@ -147,7 +149,7 @@ TEST(RunnerTest, TelemetryHeaderStartsWithTimeAndRowsHaveEveryColumn) {
   std::getline(csv, row);
   EXPECT_EQ(header.rfind("time,base_x,base_y,base_z", 0), 0u) << header;
   EXPECT_EQ(std::count(header.begin(), header.end(), ','), std::count(row.begin(), row.end(), ','));
-  EXPECT_EQ(row.rfind("0.02,", 0), 0u) << row;
+  EXPECT_EQ(row.rfind("0.020000,", 0), 0u) << row;
 }
 
 TEST(RunnerTest, SameSeedWritesIdenticalTelemetryAndAnotherSeedDoesNot) {
