@@ -34,3 +34,8 @@ if(TARGET surefoot_dds_bridge)
     target_compile_definitions(bench_dds PRIVATE SUREFOOT_BENCH_RT_WIRING=1)
   endif()
 endif()
+
+# sim: real-time factor of the plank scenario with the robot standing (QuickStep and dWorldStep).
+if(TARGET surefoot_sim_daemon)
+  surefoot_add_benchmark(bench_sim SOURCES bench_sim.cc DEPS surefoot::sim_daemon)
+endif()

@@ -1,5 +1,4 @@
-# Tests of sim/. This file is owned by the world branch (simworld); the block below is the terrain
-# branch's part.
+# Tests of sim/ (LABELS sim). The terrain branch (simterrain) owns the block marked as theirs.
 
 # ---- terrain, scenarios, elevation map (branch simterrain) ----
 surefoot_add_gtest(sim_terrain_test
@@ -20,3 +19,27 @@ surefoot_add_gtest(sim_terrain_alloc_test
   DEPS surefoot::sim
   LABELS sim)
 # ---- end simterrain ----
+
+# ---- world, robot, hardware, runner (branch simworld) ----
+surefoot_add_gtest(sim_world_test
+  SOURCES world_test.cc motor_model_test.cc sensors_test.cc sim_config_test.cc
+  DEPS surefoot::sim
+  LABELS sim)
+# These run the daemon's controller assembly (sim/daemon_controller.h) on the ODE robot.
+surefoot_add_gtest(sim_robot_test
+  SOURCES robot_sim_test.cc daemon_controller_test.cc
+  DEPS surefoot::sim_daemon
+  LABELS sim)
+surefoot_add_gtest(sim_daemon_controller_alloc_test
+  SOURCES daemon_controller_alloc_test.cc
+  DEPS surefoot::sim_daemon
+  LABELS sim)
+surefoot_add_gtest(sim_simulation_test
+  SOURCES simulation_test.cc
+  DEPS surefoot::sim_daemon
+  LABELS sim)
+surefoot_add_gtest(sim_runner_test
+  SOURCES runner_test.cc
+  DEPS surefoot::sim_daemon
+  LABELS sim)
+# ---- end simworld ----
