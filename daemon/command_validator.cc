@@ -127,6 +127,7 @@ std::string_view ToString(RefusalReason reason) {
     case RefusalReason::kOutOfRange: return "out-of-range";
     case RefusalReason::kIllegalTransition: return "illegal-transition";
     case RefusalReason::kFaultLatched: return "fault-latched";
+    case RefusalReason::kUnavailable: return "unavailable";
   }
   return "unknown";
 }
@@ -277,7 +278,14 @@ Verdict CommandValidator::Validate(const CommandRequest& command, const RobotCon
     }
   }
 
-  // 6. Mode.
+  // 6. Capability.
+  if (!limits_.locomotion && (kind == CommandKind::kWalk || kind == CommandKind::kReturnSafe)) {
+    return Refuse(RefusalReason::kUnavailable,
+                  "walking is not available in this build: no locomotion controller (" +
+                      std::string(ToString(kind)) + " refused)");
+  }
+
+  // 7. Mode.
   if (robot.mode == OperatorMode::kFault && kind != CommandKind::kEStop &&
       kind != CommandKind::kReset) {
     return Refuse(RefusalReason::kFaultLatched,

@@ -13,7 +13,9 @@
 ///  3. the kind is a CommandKind;
 ///  4. every number of a walk is finite;
 ///  5. ranges (direction, speed, yaw rate, target distance);
-///  6. the mode state machine: a fault latched allows only e-stop and reset; otherwise
+///  6. what the daemon can do: without a locomotion controller (limits.locomotion false) walk
+///     and return-safe are refused as kUnavailable;
+///  7. the mode state machine: a fault latched allows only e-stop and reset; otherwise
 ///     IsAllowed(kind, mode).
 /// The enums mirror surefoot.idl's (same values), so the bridge converts by value.
 
@@ -67,6 +69,7 @@ enum class RefusalReason : std::uint8_t {
   kOutOfRange,
   kIllegalTransition,
   kFaultLatched,
+  kUnavailable,
 };
 /// "none", "unknown-kind", "stale", ... (surefootctl's --json words).
 std::string_view ToString(RefusalReason reason);
@@ -113,6 +116,9 @@ struct CommandLimits {
   double max_yaw_rate = 0.3;          ///< rad/s, [0, 2]
   double max_target_distance = 10.0;  ///< m, (0, 100]
   int max_sessions = 32;              ///< sessions remembered at once, [1, 1024]
+  /// Whether the daemon has a locomotion controller to walk with (false: walk and return-safe
+  /// are refused as kUnavailable, after their numbers are checked).
+  bool locomotion = true;
 };
 
 /// Throws std::invalid_argument naming the field ("dds.limits.max_age"), the value and the

@@ -49,12 +49,12 @@ std::string DescribeState(const DaemonState& state) {
 
 Daemon::Daemon(hal::Hardware& hardware, const config::RobotConfig& robot,
                const config::ControllerConfig& controller, const DaemonConfig& config,
-               const StandTorques& feed_forward)
+               const StandTorques& feed_forward, TripleBuffer<ValidatedCommand>* commands)
     : hardware_(hardware),
       config_(config),
       periods_(PeriodsOf(controller.loops, config)),
       cycle_(robot, controller, config, feed_forward),
-      sequencer_(config.stand_on_start) {}
+      sequencer_(config.stand_on_start, commands) {}
 
 Daemon::~Daemon() { Shutdown(); }
 

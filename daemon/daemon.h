@@ -27,10 +27,12 @@ std::string DescribeState(const DaemonState& state);
 class Daemon {
  public:
   /// Validates the configuration (no I/O); throws std::invalid_argument as RtCycle does.
-  /// `feed_forward` as for RtCycle.
+  /// `feed_forward` as for RtCycle. `commands` (may be null; must outlive the daemon): the DDS
+  /// bridge's validated commands, carried out by the Sequencer on the supervisor thread.
   Daemon(hal::Hardware& hardware, const config::RobotConfig& robot,
          const config::ControllerConfig& controller, const DaemonConfig& config,
-         const StandTorques& feed_forward = {});
+         const StandTorques& feed_forward = {},
+         TripleBuffer<ValidatedCommand>* commands = nullptr);
   Daemon(const Daemon&) = delete;
   Daemon& operator=(const Daemon&) = delete;
   /// Shuts down if still running.
@@ -54,6 +56,8 @@ class Daemon {
 
   /// Precondition: Start succeeded.
   RtScheduler& scheduler() { return *scheduler_; }
+  /// Any thread: ValidatedCommand::id of the last operator command the supervisor applied.
+  std::uint64_t applied_command_id() const noexcept { return sequencer_.applied_command_id(); }
 
  private:
   void ReportChanges();

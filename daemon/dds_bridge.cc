@@ -20,6 +20,7 @@ using std::chrono::steady_clock;
 static_assert(static_cast<int>(OperatorMode::kFault) == surefoot_MODE_FAULT);
 static_assert(static_cast<int>(CommandKind::kReset) == surefoot_CMD_RESET);
 static_assert(static_cast<int>(RefusalReason::kFaultLatched) == surefoot_REASON_FAULT_LATCHED);
+static_assert(static_cast<int>(RefusalReason::kUnavailable) == surefoot_REASON_UNAVAILABLE);
 static_assert(static_cast<int>(GoalKind::kTarget) == surefoot_GOAL_TARGET);
 static_assert(static_cast<int>(ProbeOutcome::kNoContact) == surefoot_PROBE_NO_CONTACT);
 static_assert(ElevationMapInput::kMaxCells == surefoot_MAX_MAP_CELLS);

@@ -1,6 +1,7 @@
 #include "daemon/options.h"
 
 #include <charconv>
+#include <cstdlib>
 #include <stdexcept>
 #include <string_view>
 
@@ -17,12 +18,23 @@ int ParseInt(std::string_view flag, std::string_view text) {
   return value;
 }
 
+double ParseDouble(std::string_view flag, std::string_view text) {
+  double value = 0.0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size()) {
+    throw std::invalid_argument(std::string(flag) + " takes a number, not \"" +
+                                std::string(text) + "\"");
+  }
+  return value;
+}
+
 }  // namespace
 
 std::string Usage() {
   return "usage: surefootd [--hal sim|can] [--config DIR] [--scenario FILE] [--rt-priority N]\n"
          "                 [--rt-cpu N] [--mpc-priority N] [--mpc-cpu N] [--state-segment NAME]\n"
-         "                 [--no-stand] [--no-lock-memory] [--help]\n"
+         "                 [--robot NAME] [--telemetry-rate HZ] [--stand] [--no-lock-memory]\n"
+         "                 [--help]\n"
          "  --hal sim|can          robot interface: the ODE world in process, paced by the wall\n"
          "                         clock (default), or the CAN motor bus of robot.yaml\n"
          "  --config DIR           folder with robot.yaml, controller.yaml and (--hal sim)\n"
@@ -35,22 +47,34 @@ std::string Usage() {
          "  --mpc-cpu N            CPU of the mpc loop (0)\n"
          "  --state-segment NAME   POSIX shared-memory name of the state segment\n"
          "                         (/surefoot-state; \"\" = none)\n"
-         "  --no-stand             stay damping after start instead of standing up\n"
+         "  --robot NAME           the robot's name, its DDS partition (default $SUREFOOT_ROBOT,\n"
+         "                         else aliengo)\n"
+         "  --telemetry-rate HZ    DDS telemetry samples per second, (0, 1000] (50)\n"
+         "  --stand                stand up at once after start (default: damp until an\n"
+         "                         operator commands `surefootctl stand`)\n"
          "  --no-lock-memory       do not mlockall\n"
+         "Operator commands arrive over DDS (surefootctl); walk and return-safe are refused: this\n"
+         "build has no locomotion controller. CYCLONEDDS_URI: the DDS configuration (default:\n"
+         "loopback only); with DDS Security also SUREFOOT_DDS_PKI and SUREFOOT_DDS_IDENTITY=daemon\n"
+         "(docs/dds-security.md).\n"
          "SIGTERM or SIGINT: controlled sit-down (or damping), then exit 0; a second one damps\n"
          "at once.\n";
 }
 
 Options ParseOptions(int argc, const char* const* argv) {
   Options options;
+  options.daemon.stand_on_start = false;
+  if (const char* robot = std::getenv("SUREFOOT_ROBOT"); robot != nullptr && robot[0] != '\0') {
+    options.robot = robot;
+  }
   for (int i = 1; i < argc; ++i) {
     const std::string_view flag = argv[i];
     if (flag == "--help" || flag == "-h") {
       options.help = true;
       continue;
     }
-    if (flag == "--no-stand") {
-      options.daemon.stand_on_start = false;
+    if (flag == "--stand") {
+      options.daemon.stand_on_start = true;
       continue;
     }
     if (flag == "--no-lock-memory") {
@@ -60,7 +84,8 @@ Options ParseOptions(int argc, const char* const* argv) {
     const bool takes_value = flag == "--hal" || flag == "--config" || flag == "--scenario" ||
                              flag == "--rt-priority" ||
                              flag == "--rt-cpu" || flag == "--mpc-priority" ||
-                             flag == "--mpc-cpu" || flag == "--state-segment";
+                             flag == "--mpc-cpu" || flag == "--state-segment" ||
+                             flag == "--robot" || flag == "--telemetry-rate";
     if (!takes_value) throw std::invalid_argument("unknown option \"" + std::string(flag) + "\"");
     if (i + 1 >= argc) throw std::invalid_argument(std::string(flag) + " needs a value");
     const std::string_view value = argv[++i];
@@ -81,6 +106,10 @@ Options ParseOptions(int argc, const char* const* argv) {
       options.daemon.mpc.priority = ParseInt(flag, value);
     } else if (flag == "--mpc-cpu") {
       options.daemon.mpc.cpu = ParseInt(flag, value);
+    } else if (flag == "--robot") {
+      options.robot = value;
+    } else if (flag == "--telemetry-rate") {
+      options.telemetry_rate_hz = ParseDouble(flag, value);
     } else {
       options.daemon.state_segment = value;
     }

@@ -15,6 +15,11 @@ struct Options {
   std::filesystem::path config_dir = "config";  ///< holds robot.yaml, controller.yaml, sim.yaml
   /// --hal sim: the world (config/scenarios/*.yaml); the robot starts crouched at its start pose.
   std::filesystem::path scenario = "config/scenarios/flat.yaml";
+  /// The robot's name, its DDS partition: --robot, else $SUREFOOT_ROBOT, else "aliengo"
+  /// (checked when the bridge starts: dds::ValidateRobotName).
+  std::string robot = "aliengo";
+  double telemetry_rate_hz = 50.0;  ///< --telemetry-rate; (0, 1000] (checked by the bridge)
+  /// stand_on_start is false: the robot stands when an operator commands it (--stand: at once).
   DaemonConfig daemon;
   bool help = false;
 };
@@ -22,7 +27,7 @@ struct Options {
 /// The usage text of `surefootd --help`.
 std::string Usage();
 
-/// Parses argv[1..argc). Throws std::invalid_argument naming the flag and the bad value (or the
+/// Parses argv[1..argc) (and reads SUREFOOT_ROBOT). Throws std::invalid_argument naming the flag and the bad value (or the
 /// unknown flag), and validates the resulting DaemonConfig (ValidateDaemonConfig).
 Options ParseOptions(int argc, const char* const* argv);
 

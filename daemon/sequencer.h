@@ -1,34 +1,61 @@
 #pragma once
 /// @file
-/// The supervisor loop's work until the probing state machine exists: the daemon's own sequence.
-/// Stand up once the loop runs (if asked to), and on shutdown sit down (or stay damping), then
-/// tell the main thread that the robot is safe.
+/// The supervisor loop's work until the probing state machine exists: the daemon's own sequence
+/// and the operator's commands. Stand up once the loop runs (if asked to); carry out the
+/// validated commands of the DDS bridge (stand, damp, stop as "stand still", reset; the e-stop
+/// itself reaches the rt loop through RtScheduler::RequestEStop); on shutdown sit down (or stay
+/// damping), then tell the main thread that the robot is safe.
 
 #include <atomic>
 #include <cstdint>
 
+#include "daemon/command_validator.h"
 #include "daemon/components.h"
+#include "daemon/wait_free.h"
 
 namespace surefoot::daemon {
+
+/// The robot's mode as operators see it, from the rt loop's state: FAULT while a fault is
+/// latched, else the controller's mode.
+OperatorMode OperatorModeOf(const DaemonState& state);
 
 /// An identity. `Step` runs on the supervisor thread; the other calls are for any thread.
 class Sequencer final : public SupervisorComponent {
  public:
-  explicit Sequencer(bool stand_on_start) : stand_on_start_(stand_on_start) {}
+  /// `commands` (may be null: no operator commands) is read on the supervisor thread only and
+  /// must outlive the sequencer.
+  explicit Sequencer(bool stand_on_start, TripleBuffer<ValidatedCommand>* commands = nullptr)
+      : stand_on_start_(stand_on_start), commands_(commands) {}
 
+  /// A command maps to the rt loop's requests: stand -> kStand; damp -> kSitDown when up
+  /// (nothing while already sitting down, kDamp otherwise); stop -> kStand (stand still; a
+  /// no-op while standing); reset -> one more reset; e-stop -> nothing more; walk and
+  /// return-safe change nothing (without a locomotion controller the validator refuses them).
+  /// Commands after RequestShutdown are not applied.
   void Step(const DaemonState& state, OperatorIntent* intent) override;
 
   /// Any thread: asks for the controlled sit-down (damping if the robot is not up).
   void RequestShutdown() noexcept { shutdown_requested_.store(true, std::memory_order_release); }
   /// Any thread: the sit-down asked for has ended and the rt loop is damping.
   bool shutdown_done() const noexcept { return shutdown_done_.load(std::memory_order_acquire); }
+  /// Any thread: ValidatedCommand::id of the last command applied (0: none yet): once the rt
+  /// loop has taken the intent the command made (a supervisor period or so after it arrived).
+  std::uint64_t applied_command_id() const noexcept {
+    return applied_command_id_.load(std::memory_order_acquire);
+  }
 
  private:
+  void Apply(const ValidatedCommand& command, const DaemonState& state, OperatorIntent* intent);
+
   bool stand_on_start_;
+  TripleBuffer<ValidatedCommand>* commands_;
   bool started_ = false;
   std::uint64_t sit_down_sequence_ = 0;  // 0: no sit-down asked for yet
+  std::uint64_t pending_command_id_ = 0;  // applied once the rt loop takes pending_sequence_
+  std::uint64_t pending_sequence_ = 0;
   std::atomic<bool> shutdown_requested_{false};
   std::atomic<bool> shutdown_done_{false};
+  std::atomic<std::uint64_t> applied_command_id_{0};
 };
 
 }  // namespace surefoot::daemon

@@ -2,7 +2,8 @@
 // DIR/robot.yaml and DIR/controller.yaml, brings up the chosen hal (--hal sim: the ODE world of
 // --scenario in process, paced by the wall clock, with DIR/sim.yaml; --hal can: the motor buses of
 // robot.yaml), runs the rt, supervisor (and, once it exists, mpc) loops, and on SIGTERM or SIGINT
-// sits the robot down (or damps) and exits 0. Under systemd: systemd/surefootd.service
+// sits the robot down (or damps) and exits 0. Operators command it over DDS (the bridge thread,
+// daemon/dds_bridge.h, in the partition of --robot): stand, damp, stop, e-stop, reset. Under systemd: systemd/surefootd.service
 // (Type=notify, WatchdogSec).
 
 #include <cstdio>
@@ -14,7 +15,9 @@
 #include <utility>
 
 #include "config/config_loader.h"
+#include "daemon/bridge_wiring.h"
 #include "daemon/daemon.h"
+#include "daemon/dds_bridge.h"
 #include "daemon/options.h"
 #include "daemon/signals.h"
 #include "hal/hardware.h"
@@ -85,12 +88,21 @@ int Main(int argc, char** argv) {
   const StandTorques feed_forward{
       CalcStandingGravityTorques(model, robot.nominal_stance, gravity),
       CalcStandingGravityTorques(model, options.daemon.sit_pose, gravity)};
-  Daemon daemon(*hardware, robot, controller, options.daemon, feed_forward);
+  TripleBuffer<ValidatedCommand> commands;
+  Daemon daemon(*hardware, robot, controller, options.daemon, feed_forward, &commands);
+  BridgeConfig bridge_config;
+  bridge_config.robot = options.robot;
+  bridge_config.telemetry_rate_hz = options.telemetry_rate_hz;
+  bridge_config.limits.locomotion = false;  // no locomotion controller yet: walks are refused
+  // Before the hardware is activated: a DDS or security misconfiguration stops us here.
+  DdsBridge bridge(bridge_config, DaemonBridgeHooks(daemon, &commands));
   daemon.Start();
-  std::fprintf(stderr, "surefootd: running with --hal %s, config %s%s%s\n", options.hal.c_str(),
-               options.config_dir.c_str(), sim ? ", scenario " : "",
-               sim ? options.scenario.c_str() : "");
+  bridge.Start();
+  std::fprintf(stderr, "surefootd: running with --hal %s, config %s%s%s; robot '%s' on DDS\n",
+               options.hal.c_str(), options.config_dir.c_str(), sim ? ", scenario " : "",
+               sim ? options.scenario.c_str() : "", options.robot.c_str());
   const int code = daemon.RunUntilSignal(signals);
+  bridge.Stop();
 #if SUREFOOT_HAVE_HAL_CAN
   // The threads have stopped: the counters are safe to read here.
   for (std::size_t b = 0; can_hardware != nullptr && b < robot.buses.size(); ++b) {

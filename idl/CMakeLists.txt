@@ -19,12 +19,3 @@ surefoot_add_library(dds
 target_link_libraries(surefoot_dds PRIVATE surefoot_idl)
 target_include_directories(surefoot_dds PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 add_dependencies(surefoot_dds surefoot_idl_generate)
-
-# The daemon's DDS side: the command validator (pure, no DDS) and the bridge thread. Built here
-# because daemon/CMakeLists.txt belongs to the daemon's own part; they need nothing of the
-# daemon library beyond the header-only hand-offs of daemon/wait_free.h.
-surefoot_add_library(command_validator
-  SOURCES ${SUREFOOT_SOURCE_ROOT}/daemon/command_validator.cc)
-surefoot_add_library(dds_bridge
-  SOURCES ${SUREFOOT_SOURCE_ROOT}/daemon/dds_bridge.cc
-  DEPS surefoot::dds surefoot::command_validator Threads::Threads)

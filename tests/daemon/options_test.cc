@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <initializer_list>
 
 #include <stdexcept>
@@ -33,7 +34,9 @@ TEST(OptionsTest, DefaultsAreSimWithTheRepositoryConfig) {
   EXPECT_EQ(options.config_dir, "config");
   EXPECT_EQ(options.scenario, "config/scenarios/flat.yaml");
   EXPECT_EQ(options.daemon.rt.priority, 80);
-  EXPECT_TRUE(options.daemon.stand_on_start);
+  EXPECT_FALSE(options.daemon.stand_on_start);
+  EXPECT_EQ(options.robot, "aliengo");
+  EXPECT_EQ(options.telemetry_rate_hz, 50.0);
   EXPECT_FALSE(options.help);
 }
 
@@ -42,7 +45,7 @@ TEST(OptionsTest, FlagsSetTheDaemonConfig) {
       Parse({"--hal", "can", "--config", "/etc/surefoot/config", "--scenario", "planks.yaml",
              "--rt-priority", "90",
              "--rt-cpu", "0", "--mpc-priority", "0", "--mpc-cpu", "-1", "--state-segment", "",
-             "--no-stand", "--no-lock-memory"});
+             "--stand", "--no-lock-memory", "--robot", "dog-2", "--telemetry-rate", "20"});
   EXPECT_EQ(options.hal, "can");
   EXPECT_EQ(options.config_dir, "/etc/surefoot/config");
   EXPECT_EQ(options.scenario, "planks.yaml");
@@ -51,8 +54,23 @@ TEST(OptionsTest, FlagsSetTheDaemonConfig) {
   EXPECT_EQ(options.daemon.mpc.priority, 0);
   EXPECT_EQ(options.daemon.mpc.cpu, -1);
   EXPECT_TRUE(options.daemon.state_segment.empty());
-  EXPECT_FALSE(options.daemon.stand_on_start);
+  EXPECT_TRUE(options.daemon.stand_on_start);
   EXPECT_FALSE(options.daemon.lock_memory);
+  EXPECT_EQ(options.robot, "dog-2");
+  EXPECT_EQ(options.telemetry_rate_hz, 20.0);
+}
+
+TEST(OptionsTest, RobotNameComesFromTheEnvironmentUnlessGiven) {
+  setenv("SUREFOOT_ROBOT", "dog-7", 1);
+  const std::string from_environment = Parse({}).robot;
+  const std::string from_flag = Parse({"--robot", "dog-8"}).robot;
+  unsetenv("SUREFOOT_ROBOT");
+  EXPECT_EQ(from_environment, "dog-7");
+  EXPECT_EQ(from_flag, "dog-8");
+}
+
+TEST(OptionsTest, NonNumericTelemetryRateIsRefused) {
+  EXPECT_EQ(Refusal({"--telemetry-rate", "fast"}), "--telemetry-rate takes a number, not \"fast\"");
 }
 
 TEST(OptionsTest, UnknownHalIsRefused) {

@@ -63,7 +63,7 @@ TEST(SurefootdSimTest, StandsUpHoldsTheStanceAndSitsDownOnSigterm) {
       SUREFOOTD,
       {"--hal", "sim", "--scenario", "config/scenarios/flat.yaml", "--rt-priority", "0",
        "--rt-cpu", "-1", "--mpc-priority", "0", "--mpc-cpu", "-1", "--no-lock-memory",
-       "--state-segment", segment},
+       "--state-segment", segment, "--stand"},
       "/tmp/surefootd_sim_test-" + std::to_string(getpid()) + ".log");
   ASSERT_GT(daemon.pid(), 0);
 

@@ -300,6 +300,42 @@ TEST(CommandValidatorTest, RefusesStandWhileFaultLatched) {
             "stand is not allowed while a fault is latched (mode FAULT): estop and reset only");
 }
 
+CommandLimits WithoutLocomotion() {
+  CommandLimits limits;
+  limits.locomotion = false;
+  return limits;
+}
+
+TEST(CommandValidatorTest, RefusesWalkWithoutLocomotion) {
+  CommandValidator validator(WithoutLocomotion());
+  const Verdict verdict =
+      validator.Validate(Command(CommandKind::kWalk), Robot(OperatorMode::kStanding));
+  EXPECT_EQ(verdict.reason, RefusalReason::kUnavailable);
+  EXPECT_EQ(verdict.text,
+            "walking is not available in this build: no locomotion controller (walk refused)");
+}
+
+TEST(CommandValidatorTest, RefusesReturnSafeWithoutLocomotion) {
+  CommandValidator validator(WithoutLocomotion());
+  const Verdict verdict =
+      validator.Validate(Command(CommandKind::kReturnSafe), Robot(OperatorMode::kStanding));
+  EXPECT_EQ(verdict.reason, RefusalReason::kUnavailable);
+}
+
+TEST(CommandValidatorTest, ChecksAWalksNumbersBeforeLocomotion) {
+  CommandValidator validator(WithoutLocomotion());
+  CommandRequest walk = Command(CommandKind::kWalk);
+  walk.walk.speed = kNaN;
+  EXPECT_EQ(validator.Validate(walk, Robot(OperatorMode::kStanding)).reason,
+            RefusalReason::kNotFinite);
+}
+
+TEST(CommandValidatorTest, AcceptsStopWithoutLocomotion) {
+  CommandValidator validator(WithoutLocomotion());
+  EXPECT_TRUE(
+      validator.Validate(Command(CommandKind::kStop), Robot(OperatorMode::kStanding)).accepted);
+}
+
 TEST(CommandValidatorTest, AcceptsResetWhileFaultLatched) {
   CommandValidator validator;
   EXPECT_TRUE(validator.Validate(Command(CommandKind::kReset), Robot(OperatorMode::kFault)).accepted);

@@ -451,7 +451,7 @@ TEST(BridgeNamesTest, IdlNamesMatchTheValidatorsNames) {
     EXPECT_EQ(dds::CommandKindName(static_cast<surefoot_CommandKind>(k)),
               ToString(static_cast<CommandKind>(k)));
   }
-  for (int r = 0; r <= static_cast<int>(RefusalReason::kFaultLatched); ++r) {
+  for (int r = 0; r <= static_cast<int>(RefusalReason::kUnavailable); ++r) {
     EXPECT_EQ(dds::ReasonName(static_cast<surefoot_RefusalReason>(r)),
               ToString(static_cast<RefusalReason>(r)));
   }

@@ -109,7 +109,8 @@ class HilRig {
                     std::vector<std::string>{"--hal", "can", "--config", config_.string(),
                                              "--rt-priority", "0", "--rt-cpu", "-1",
                                              "--mpc-priority", "0", "--mpc-cpu", "-1",
-                                             "--no-lock-memory", "--state-segment", segment_},
+                                             "--no-lock-memory", "--state-segment", segment_,
+                                             "--stand"},
                     log_base() + "-surefootd.log");
     bool ready = false;
     for (int i = 0; i < 120 && !ready && daemon_->running(); ++i) {
