@@ -47,3 +47,19 @@ if(TARGET surefoot_daemon_testing)
     DEPS surefoot::dds_bridge surefoot_daemon_testing
     LABELS dds)
 endif()
+# A real surefootd (--hal sim) commanded by the real surefootctl over loopback.
+if(TARGET surefootd)
+  surefoot_add_gtest(surefootd_dds_test
+    SOURCES surefootd_dds_test.cc
+    DEPS surefoot::dds surefoot::daemon surefoot::config
+    LABELS dds)
+  target_compile_definitions(surefootd_dds_test PRIVATE SUREFOOTD="$<TARGET_FILE:surefootd>"
+                                                      SUREFOOTCTL="$<TARGET_FILE:surefootctl>")
+  add_dependencies(surefootd_dds_test surefootd surefootctl)
+  # Labelled daemon as well: gtest_discover_tests takes one label only, so the second is set
+  # after the discovered tests are included (on their list, surefootd_dds_test_TESTS).
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/surefootd_dds_test_labels.cmake
+       "set_tests_properties(\${surefootd_dds_test_TESTS} PROPERTIES LABELS \"dds;daemon\")\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+               ${CMAKE_CURRENT_BINARY_DIR}/surefootd_dds_test_labels.cmake)
+endif()

@@ -1,0 +1,274 @@
+// A real surefootd (--hal sim: the ODE robot in process, paced by the wall clock) commanded by
+// the real surefootctl over loopback DDS: stand, stop, e-stop, damp, and refused commands
+// answered with their reason and without effect. The robot's state is read from the daemon's
+// shared-memory segment (what the rt loop did) and from `surefootctl status --json` (what an
+// operator sees). Commands surefootctl cannot send (stale, replayed) come from a test-side
+// writer (test_operator.h). Each test starts its own daemon in a partition of its own.
+//
+// Not tested here: walking (and losing the operator while walking) needs the locomotion
+// controller, which surefootd does not have yet; it refuses walks (RefusesWalk below).
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <optional>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "config/config_loader.h"
+#include "daemon/shm_state.h"
+#include "tests/dds/child_process.h"
+#include "tests/dds/dds_test_env.h"
+#include "tests/dds/test_operator.h"
+
+namespace surefoot {
+namespace {
+
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+using testing::ChildProcess;
+using testing::ChildResult;
+using testing::RunProgram;
+
+const std::string kSurefootd = SUREFOOTD;
+const std::string kSurefootctl = SUREFOOTCTL;
+
+bool Contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// The string or number value of "key" in a one-line JSON object ("" if absent).
+std::string JsonField(const std::string& json, const std::string& key) {
+  std::smatch match;
+  if (std::regex_search(json, match, std::regex("\"" + key + "\":(\"([^\"]*)\"|[^,}]*)"))) {
+    return match[2].matched ? match[2].str() : match[1].str();
+  }
+  return "";
+}
+
+template <typename Predicate>
+bool Eventually(Predicate done, std::chrono::nanoseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  return true;
+}
+
+// surefootd on the flat scenario with its own robot name and state segment.
+class SurefootdTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    robot_ = dds::testing::UniqueRobotName("surefootd");
+    segment_name_ = "/surefoot-test-dds-" + std::to_string(getpid());
+    daemon_ = std::make_unique<ChildProcess>(std::vector<std::string>{
+        kSurefootd, "--hal", "sim", "--scenario", "config/scenarios/flat.yaml", "--robot",
+        robot_, "--state-segment", segment_name_, "--rt-priority", "0", "--rt-cpu", "-1",
+        "--mpc-priority", "0", "--mpc-cpu", "-1", "--no-lock-memory"});
+    ASSERT_TRUE(Eventually([this] { return Status().exit_code == 0; }, seconds(10)))
+        << "surefootd did not answer:\n" << Log();
+    segment_.emplace(segment_name_);
+  }
+
+  void TearDown() override {
+    if (!daemon_) return;
+    daemon_->Signal(SIGTERM);
+    const ChildResult result = daemon_->Wait(seconds(8));
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+  }
+
+  std::string Log() { return daemon_ ? daemon_->Peek().err : ""; }
+
+  ChildResult Ctl(std::vector<std::string> args) {
+    std::vector<std::string> line{kSurefootctl, "--json", "--robot", robot_, "--timeout", "2"};
+    line.insert(line.end(), args.begin(), args.end());
+    return RunProgram(line, seconds(10));
+  }
+  ChildResult Status() { return Ctl({"status"}); }
+  std::string Mode() { return JsonField(Status().out, "mode"); }
+
+  daemon::DaemonState State() const {
+    daemon::DaemonState state;
+    segment_->Read(&state);
+    return state;
+  }
+
+  // Stands the robot up and waits until it stands; returns the seconds from the command to
+  // the rt loop's kStanding.
+  double StandUp() {
+    const auto start = std::chrono::steady_clock::now();
+    const ChildResult stand = Ctl({"stand"});
+    EXPECT_EQ(stand.exit_code, 0) << stand.out << stand.err;
+    EXPECT_TRUE(Eventually([this] { return State().mode == daemon::ControlMode::kStanding; },
+                           seconds(8)))
+        << Log();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  std::string robot_;
+  std::string segment_name_;
+  std::unique_ptr<ChildProcess> daemon_;
+  std::optional<daemon::ShmStateReader> segment_;
+};
+
+TEST_F(SurefootdTest, StartsDampedUntilCommanded) {
+  std::this_thread::sleep_for(milliseconds(300));
+  EXPECT_EQ(State().mode, daemon::ControlMode::kDamping);
+  EXPECT_EQ(Mode(), "DAMPED");
+}
+
+TEST_F(SurefootdTest, StandCommandStandsTheRobotInTheNominalStance) {
+  const double seconds_to_stand = StandUp();
+  RecordProperty("seconds_stand_to_standing", std::to_string(seconds_to_stand));
+  std::printf("stand -> standing: %.2f s\n", seconds_to_stand);
+  const config::RobotConfig robot = config::LoadRobotConfig("config/robot.yaml");
+  std::this_thread::sleep_for(milliseconds(300));
+  const daemon::DaemonState state = State();
+  for (int j = 0; j < hal::kNumJoints; ++j) {
+    const auto i = static_cast<std::size_t>(j);
+    EXPECT_NEAR(state.measured.joints[i].position, robot.nominal_stance[i], 0.05) << "joint " << j;
+  }
+  const ChildResult status = Status();
+  EXPECT_EQ(JsonField(status.out, "mode"), "STANDING") << status.out;
+  EXPECT_EQ(JsonField(status.out, "applied_command_id"), "1") << status.out;
+}
+
+TEST_F(SurefootdTest, StopWhileStandingHoldsTheStance) {
+  StandUp();
+  const ChildResult stop = Ctl({"stop"});
+  ASSERT_EQ(stop.exit_code, 0) << stop.out;
+  EXPECT_EQ(JsonField(stop.out, "accepted"), "true") << stop.out;
+  const std::string id = JsonField(stop.out, "command_id");
+  EXPECT_TRUE(Eventually([&] { return JsonField(Status().out, "applied_command_id") == id; },
+                         seconds(2)));
+  std::this_thread::sleep_for(milliseconds(500));
+  EXPECT_EQ(State().mode, daemon::ControlMode::kStanding);
+  EXPECT_FALSE(State().safety.damping);
+}
+
+TEST_F(SurefootdTest, EStopDampsAtOnce) {
+  StandUp();
+  const ChildResult estop = Ctl({"estop"});
+  ASSERT_EQ(estop.exit_code, 0) << estop.out;
+  // Latched before the reply was written: the rt loop damps by the time surefootctl is done.
+  const daemon::DaemonState state = State();
+  EXPECT_TRUE(state.safety.damping);
+  EXPECT_EQ(state.safety.reason, daemon::Fault::kEStop);
+  for (const hal::JointCommand& joint : state.command.joints) {
+    EXPECT_EQ(joint.mode, hal::CommandMode::kDamping);
+  }
+  const ChildResult status = Status();
+  EXPECT_EQ(JsonField(status.out, "mode"), "FAULT") << status.out;
+  EXPECT_EQ(JsonField(status.out, "fault_text"), "e-stop") << status.out;
+}
+
+TEST_F(SurefootdTest, ResetAfterEStopClearsTheFault) {
+  ASSERT_EQ(Ctl({"estop"}).exit_code, 0);
+  ASSERT_TRUE(Eventually([this] { return Mode() == "FAULT"; }, seconds(2)));
+  const ChildResult reset = Ctl({"reset"});
+  EXPECT_EQ(reset.exit_code, 0) << reset.out;
+  EXPECT_TRUE(Eventually([this] { return Mode() == "DAMPED"; }, seconds(2))) << Log();
+  EXPECT_FALSE(State().safety.damping);
+}
+
+TEST_F(SurefootdTest, DampSitsDownThenDamps) {
+  StandUp();
+  const ChildResult damp = Ctl({"damp"});
+  ASSERT_EQ(damp.exit_code, 0) << damp.out;
+  EXPECT_TRUE(Eventually([this] { return State().mode == daemon::ControlMode::kSittingDown; },
+                         seconds(1)));
+  EXPECT_TRUE(Eventually([this] { return State().mode == daemon::ControlMode::kDamping; },
+                         seconds(5)));
+  EXPECT_FALSE(State().safety.damping);  // a controlled sit-down, not a fault
+}
+
+// A refused command: exit code 1, the reason and text in the reply, and the robot still as it
+// was (no command applied, still damped).
+void ExpectRefused(const ChildResult& result, const std::string& reason, const std::string& text) {
+  EXPECT_EQ(result.exit_code, 1) << result.out << result.err;
+  EXPECT_EQ(JsonField(result.out, "accepted"), "false") << result.out;
+  EXPECT_EQ(JsonField(result.out, "reason"), reason) << result.out;
+  EXPECT_TRUE(Contains(JsonField(result.out, "text"), text)) << result.out;
+}
+
+TEST_F(SurefootdTest, RefusesNaNWithoutEffect) {
+  ExpectRefused(Ctl({"walk", "--speed", "nan"}), "not-finite", "walk.speed = nan is not a finite");
+  EXPECT_EQ(JsonField(Status().out, "applied_command_id"), "0");
+  EXPECT_EQ(State().mode, daemon::ControlMode::kDamping);
+}
+
+TEST_F(SurefootdTest, RefusesOutOfRangeWithoutEffect) {
+  ExpectRefused(Ctl({"walk", "--speed", "5"}), "out-of-range", "walk.speed = 5 m/s is out of range");
+  EXPECT_EQ(JsonField(Status().out, "applied_command_id"), "0");
+  EXPECT_EQ(State().mode, daemon::ControlMode::kDamping);
+}
+
+TEST_F(SurefootdTest, RefusesIllegalTransitionWithoutEffect) {
+  ExpectRefused(Ctl({"stop"}), "illegal-transition", "stop is not allowed in mode DAMPED");
+  EXPECT_EQ(JsonField(Status().out, "applied_command_id"), "0");
+  EXPECT_EQ(State().mode, daemon::ControlMode::kDamping);
+}
+
+TEST_F(SurefootdTest, RefusesWalkWithoutALocomotionController) {
+  StandUp();
+  ExpectRefused(Ctl({"walk"}), "unavailable",
+                "walking is not available in this build: no locomotion controller");
+  ExpectRefused(Ctl({"return-safe"}), "unavailable", "no locomotion controller");
+  std::this_thread::sleep_for(milliseconds(300));
+  EXPECT_EQ(State().mode, daemon::ControlMode::kStanding);
+  EXPECT_EQ(JsonField(Status().out, "applied_command_id"), "1");  // the stand
+}
+
+// A writer of the test's own (surefootctl stamps every command now and numbers it afresh).
+class SurefootdOperatorTest : public SurefootdTest {
+ protected:
+  void SetUp() override {
+    SurefootdTest::SetUp();
+    if (HasFatalFailure()) return;
+    operator_.emplace(domain_.id(), robot_);
+    ASSERT_TRUE(operator_->Connect()) << Log();
+  }
+
+  dds::testing::LoopbackDomain domain_{1};
+  std::optional<dds::testing::TestOperator> operator_;
+};
+
+TEST_F(SurefootdOperatorTest, RefusesAStaleCommandWithoutEffect) {
+  surefoot_Command stand = operator_->Make(surefoot_CMD_STAND);
+  stand.stamp_ns -= 2'000'000'000;  // 2 s old
+  const std::optional<surefoot_Reply> reply = operator_->Send(stand);
+  ASSERT_TRUE(reply.has_value()) << Log();
+  EXPECT_FALSE(reply->accepted);
+  EXPECT_EQ(reply->reason, surefoot_REASON_STALE);
+  EXPECT_TRUE(Contains(reply->text, "s old: more than max_age 0.5 s")) << reply->text;
+  std::this_thread::sleep_for(milliseconds(300));
+  EXPECT_EQ(State().mode, daemon::ControlMode::kDamping);
+}
+
+TEST_F(SurefootdOperatorTest, RefusesAReplayedSequenceNumberWithoutEffect) {
+  const surefoot_Command damp = operator_->Make(surefoot_CMD_DAMP);
+  const std::optional<surefoot_Reply> first = operator_->Send(damp);
+  ASSERT_TRUE(first.has_value()) << Log();
+  ASSERT_TRUE(first->accepted) << first->text;
+  surefoot_Command stand = operator_->Make(surefoot_CMD_STAND);
+  stand.sequence_number = damp.sequence_number;  // a new stamp, the old number
+  const std::optional<surefoot_Reply> replayed = operator_->Send(stand);
+  ASSERT_TRUE(replayed.has_value()) << Log();
+  EXPECT_FALSE(replayed->accepted);
+  EXPECT_EQ(replayed->reason, surefoot_REASON_REPLAYED);
+  EXPECT_TRUE(Contains(replayed->text, "does not increase")) << replayed->text;
+  std::this_thread::sleep_for(milliseconds(300));
+  EXPECT_EQ(State().mode, daemon::ControlMode::kDamping);
+}
+
+}  // namespace
+}  // namespace surefoot
