@@ -15,3 +15,4 @@ surefoot_add_library(mpc_sqp
     sqp/policy.cc
     sqp/sqp_solver.cc
   DEPS surefoot::mpc_ocp)
+add_subdirectory(to)
