@@ -1,5 +1,6 @@
 #include "mpc/to/stride_optimizer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -17,15 +18,14 @@ using Ipopt::Number;
 // Ipopt's view of the transcription: every callback forwards to it; the solution is copied out.
 class StrideTnlp final : public Ipopt::TNLP {
  public:
-  StrideTnlp(StrideTranscription* transcription, bool exact_hessian)
-      : tr_(*transcription), exact_hessian_(exact_hessian) {}
+  explicit StrideTnlp(StrideTranscription* transcription) : tr_(*transcription) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
     n = tr_.num_variables();
     m = tr_.num_constraints();
     nnz_jac_g = tr_.num_jacobian_nonzeros();
-    nnz_h_lag = exact_hessian_ ? tr_.num_hessian_nonzeros() : 0;
+    nnz_h_lag = tr_.num_hessian_nonzeros();
     index_style = C_STYLE;
     return true;
   }
@@ -71,14 +71,14 @@ class StrideTnlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_h(Index, const Number* x, bool new_x, Number obj_factor, Index, const Number*, bool,
-              Index, Index* i_row, Index* j_col, Number* values) override {
+  bool eval_h(Index, const Number* x, bool new_x, Number obj_factor, Index, const Number* lambda,
+              bool, Index, Index* i_row, Index* j_col, Number* values) override {
     if (values == nullptr) {
       tr_.GetHessianStructure(i_row, j_col);
       return true;
     }
     if (new_x) tr_.SetPoint(x);
-    tr_.CalcHessian(obj_factor, values);
+    tr_.CalcHessian(obj_factor, lambda, values);
     return true;
   }
 
@@ -97,7 +97,6 @@ class StrideTnlp final : public Ipopt::TNLP {
 
  private:
   StrideTranscription& tr_;
-  bool exact_hessian_;
   std::vector<double> solution_;
   double objective_ = 0.0;
   bool has_solution_ = false;
@@ -150,6 +149,15 @@ int CountIntervals(const ToSettings& s) {
   return static_cast<int>(std::ceil(s.horizon_s / s.dt_s - 1e-9));
 }
 
+TranscriptionHessian ToTranscriptionHessian(ToHessian h) {
+  switch (h) {
+    case ToHessian::kExact: return TranscriptionHessian::kExact;
+    case ToHessian::kGaussNewton: return TranscriptionHessian::kGaussNewton;
+    case ToHessian::kLimitedMemory: return TranscriptionHessian::kNone;
+  }
+  return TranscriptionHessian::kExact;
+}
+
 }  // namespace
 
 std::string_view ToString(ToStatus status) {
@@ -178,7 +186,7 @@ class StrideOptimizer::Impl {
  public:
   Impl(StrideTranscription* transcription, const ToSettings& s)
       : app(IpoptApplicationFactory()),
-        tnlp(new StrideTnlp(transcription, s.hessian == ToHessian::kGaussNewton)) {
+        tnlp(new StrideTnlp(transcription)) {
     Ipopt::OptionsList& o = *app->Options();
     // "sb" suppresses the banner that print_level 0 alone still prints (Ipopt 3.11).
     o.SetStringValue("sb", "yes");
@@ -187,8 +195,14 @@ class StrideOptimizer::Impl {
     o.SetNumericValue("tol", s.tolerance);
     o.SetNumericValue("max_cpu_time", s.max_cpu_time_s);
     o.SetStringValue("hessian_approximation",
-                     s.hessian == ToHessian::kGaussNewton ? "exact" : "limited-memory");
+                     s.hessian == ToHessian::kLimitedMemory ? "limited-memory" : "exact");
+    // The references are a good start: a small initial barrier parameter with bound multipliers
+    // that match it (mu / slack) and zero constraint multipliers (no least-squares solve) take
+    // about 4 iterations on the flat-ground stride where Ipopt's defaults take about 17.
     o.SetStringValue("mu_strategy", "adaptive");
+    o.SetNumericValue("mu_init", 1e-4);
+    o.SetStringValue("bound_mult_init_method", "mu-based");
+    o.SetNumericValue("constr_mult_init_max", 0.0);
     // An empty file name: no ipopt.opt from the working directory can change the solver.
     status_at_init = app->Initialize("");
   }
@@ -202,7 +216,7 @@ StrideOptimizer::StrideOptimizer(const OptimalControlProblem& problem, const ToS
     : settings_(settings),
       num_intervals_(CountIntervals(settings)),
       h_(settings.horizon_s / num_intervals_),
-      transcription_(problem, settings.inequalities),
+      transcription_(problem, settings.inequalities, ToTranscriptionHessian(settings.hessian)),
       impl_(std::make_unique<Impl>(&transcription_, settings)) {}
 
 StrideOptimizer::~StrideOptimizer() = default;
@@ -234,6 +248,28 @@ ToStatus StrideOptimizer::Solve(double t0, const StateVector& x0) {
   msg << "stride TO: " << ToString(info_.status) << " (Ipopt status " << info_.ipopt_status << ") after "
       << info_.iterations << " iterations; cost " << info_.cost << ", constraint violation "
       << info_.constraint_violation << ", dual infeasibility " << info_.dual_infeasibility;
+  if (!IsUsable(info_.status) && impl_->tnlp->has_solution()) {
+    // Name the most violated constraint of the last iterate: what the state machine should log.
+    const std::vector<double>& z = impl_->tnlp->solution();
+    const int m = transcription_.num_constraints();
+    std::vector<double> g(static_cast<std::size_t>(m)), g_lower(g.size()), g_upper(g.size());
+    std::vector<double> z_lower(z.size()), z_upper(z.size());
+    transcription_.GetBounds(z_lower.data(), z_upper.data(), g_lower.data(), g_upper.data());
+    transcription_.SetPoint(z.data());
+    transcription_.CalcConstraints(g.data());
+    int worst = -1;
+    double worst_violation = 0.0;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const double v = std::max(g_lower[i] - g[i], g[i] - g_upper[i]);
+      if (v > worst_violation) {
+        worst_violation = v;
+        worst = static_cast<int>(i);
+      }
+    }
+    if (worst >= 0) {
+      msg << "; largest violation " << worst_violation << " at " << transcription_.DescribeConstraint(worst);
+    }
+  }
   info_.message = msg.str();
   if (!IsUsable(info_.status) || !impl_->tnlp->has_solution()) return info_.status;
 

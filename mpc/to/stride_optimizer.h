@@ -6,11 +6,11 @@
 /// hard constraints (friction cone, foot placement, contact force and joint limits; the two
 /// probing constraints stay soft, as the paper has them).
 ///
-/// Hessian: by default the Gauss-Newton Hessian of the cost, exact for the quadratic tracking
-/// terms and positive semidefinite, without the curvature of the dynamics and constraints (the
-/// problem provides first derivatives only, and OCS2's SQP, which the paper used, makes the same
-/// approximation). Ipopt's limited-memory BFGS is the alternative; it needs several times more
-/// iterations here (see bench/bench_to.cc).
+/// Hessian: by default the exact Hessian of the Lagrangian, by forward differences of the
+/// analytic first derivatives node by node (the problem provides first derivatives only). The
+/// curvature of the dynamics and of the contact constraints matters here: with the cost's
+/// Gauss-Newton Hessian alone (what an SQP uses) or Ipopt's L-BFGS the full stride takes hundreds
+/// of iterations or does not converge, with the exact one it converges in tens (bench/bench_to.cc).
 ///
 /// Touch-down positions: the foot positions at the first stance node after each swing, p_WF(x_k)
 /// by the leg kinematics of the joint positions in the state. They are free in the tangential
@@ -32,7 +32,8 @@
 namespace surefoot::mpc {
 
 enum class ToHessian {
-  kGaussNewton,    ///< the cost's Gauss-Newton Hessian (default)
+  kExact,          ///< exact, by differences of the analytic gradients (default)
+  kGaussNewton,    ///< the cost's Gauss-Newton Hessian, no constraint curvature
   kLimitedMemory,  ///< Ipopt's L-BFGS
 };
 
@@ -40,7 +41,7 @@ enum class ToHessian {
 struct ToSettings {
   double horizon_s = 4.0;      ///< the stride (config::GaitConfig::stride_duration_s)
   double dt_s = 0.1;           ///< TO time step; N = ceil(horizon / dt) intervals of horizon / N
-  ToHessian hessian = ToHessian::kGaussNewton;
+  ToHessian hessian = ToHessian::kExact;
   InequalityTreatment inequalities;
   int max_iterations = 200;    ///< Ipopt's max_iter
   double tolerance = 1e-6;     ///< Ipopt's tol (scaled KKT error)

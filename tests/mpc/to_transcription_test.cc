@@ -159,40 +159,84 @@ TEST_F(ToTranscriptionTest, BarrierModeCostIsTheSqpCost) {
                           [](double v) { return v >= StrideTranscription::kInfinity; }));
 }
 
-TEST_F(ToTranscriptionTest, HessianIsExactForQuadraticCosts) {
-  // With only the state and input tracking (quadratic) and no soft barriers, the Gauss-Newton
-  // Hessian is the exact one: compare with differences of the gradient.
-  problem_.FindCost(term_names::kFootPositionTracking)->activity().SetEnabled(false);
-  problem_.FindCost(term_names::kFootVelocityTracking)->activity().SetEnabled(false);
-  StrideTranscription tr(problem_, InequalityTreatment{});
-  tr.Setup(0.0, x0_, 4, 0.1);
-  const std::vector<double> z = RandomPoint(tr, 6);
-  const int nnz = tr.num_hessian_nonzeros();
+// The sparse lower-triangle Hessian as a dense symmetric matrix.
+Eigen::MatrixXd DenseHessian(StrideTranscription* tr, const std::vector<double>& z, double obj_factor,
+                             const std::vector<double>& lambda) {
+  const int nnz = tr->num_hessian_nonzeros();
   std::vector<int> rows(static_cast<std::size_t>(nnz)), cols(static_cast<std::size_t>(nnz));
   std::vector<double> values(static_cast<std::size_t>(nnz));
-  tr.GetHessianStructure(rows.data(), cols.data());
-  tr.SetPoint(z.data());
-  tr.CalcHessian(2.0, values.data());
-  const int nv = tr.num_variables();
+  tr->GetHessianStructure(rows.data(), cols.data());
+  tr->SetPoint(z.data());
+  tr->CalcHessian(obj_factor, lambda.data(), values.data());
+  const int nv = tr->num_variables();
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(nv, nv);
   for (std::size_t e = 0; e < values.size(); ++e) {
-    ASSERT_GE(rows[e], cols[e]) << "not the lower triangle";
+    EXPECT_GE(rows[e], cols[e]) << "not the lower triangle";
     H(rows[e], cols[e]) += values[e];
     if (rows[e] != cols[e]) H(cols[e], rows[e]) += values[e];
   }
-  Eigen::MatrixXd H_fd(nv, nv);
-  constexpr double kStep = 1e-5;
-  Eigen::VectorXd gp(nv), gm(nv);
+  return H;
+}
+
+// Central differences of the gradient of obj_factor f + lambda' g.
+Eigen::MatrixXd NumericLagrangianHessian(StrideTranscription* tr, const std::vector<double>& z,
+                                         double obj_factor, const std::vector<double>& lambda) {
+  const int nv = tr->num_variables();
+  const int nnz = tr->num_jacobian_nonzeros();
+  std::vector<int> rows(static_cast<std::size_t>(nnz)), cols(static_cast<std::size_t>(nnz));
+  tr->GetJacobianStructure(rows.data(), cols.data());
+  const auto gradient = [&](const std::vector<double>& at) {
+    Eigen::VectorXd grad(nv);
+    std::vector<double> jac(static_cast<std::size_t>(nnz));
+    tr->SetPoint(at.data());
+    tr->CalcCostGradient(grad.data());
+    tr->CalcConstraintJacobian(jac.data());
+    grad *= obj_factor;
+    for (std::size_t e = 0; e < jac.size(); ++e) grad(cols[e]) += jac[e] * lambda[static_cast<std::size_t>(rows[e])];
+    return grad;
+  };
+  Eigen::MatrixXd H(nv, nv);
   for (int i = 0; i < nv; ++i) {
+    const double step = 1e-5 * std::max(1.0, std::abs(z[static_cast<std::size_t>(i)]));
     std::vector<double> zp = z, zm = z;
-    zp[static_cast<std::size_t>(i)] += kStep;
-    zm[static_cast<std::size_t>(i)] -= kStep;
-    tr.SetPoint(zp.data());
-    tr.CalcCostGradient(gp.data());
-    tr.SetPoint(zm.data());
-    tr.CalcCostGradient(gm.data());
-    H_fd.col(i) = 2.0 * (gp - gm) / (2.0 * kStep);
+    zp[static_cast<std::size_t>(i)] += step;
+    zm[static_cast<std::size_t>(i)] -= step;
+    H.col(i) = (gradient(zp) - gradient(zm)) / (2.0 * step);
   }
+  return H;
+}
+
+TEST_F(ToTranscriptionTest, ExactHessianMatchesDifferencesOfTheLagrangianGradient) {
+  StrideTranscription tr(problem_, InequalityTreatment{}, TranscriptionHessian::kExact);
+  tr.Setup(0.0, x0_, 8, 0.1);
+  const std::vector<double> z = RandomPoint(tr, 6);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  std::vector<double> lambda(static_cast<std::size_t>(tr.num_constraints()));
+  for (double& l : lambda) l = uni(rng);
+  const Eigen::MatrixXd H = DenseHessian(&tr, z, 0.7, lambda);
+  const Eigen::MatrixXd H_fd = NumericLagrangianHessian(&tr, z, 0.7, lambda);
+  // x_0 is fixed: its rows and columns do not matter to a solver.
+  const int nv = tr.num_variables() - kStateDim;
+  const Eigen::MatrixXd error = (H - H_fd).bottomRightCorner(nv, nv);
+  Eigen::Index r = 0, c = 0;
+  const double max_error = error.cwiseAbs().maxCoeff(&r, &c);
+  EXPECT_LT(max_error / std::max(1.0, H_fd.cwiseAbs().maxCoeff()), 1e-5)
+      << "at (" << r + kStateDim << ", " << c + kStateDim << "): " << H(r + kStateDim, c + kStateDim)
+      << " vs " << H_fd(r + kStateDim, c + kStateDim);
+}
+
+TEST_F(ToTranscriptionTest, GaussNewtonHessianIsExactForQuadraticCosts) {
+  // With only the state and input tracking (quadratic) and no soft barriers, the Gauss-Newton
+  // Hessian is the cost's exact one.
+  problem_.FindCost(term_names::kFootPositionTracking)->activity().SetEnabled(false);
+  problem_.FindCost(term_names::kFootVelocityTracking)->activity().SetEnabled(false);
+  StrideTranscription tr(problem_, InequalityTreatment{}, TranscriptionHessian::kGaussNewton);
+  tr.Setup(0.0, x0_, 4, 0.1);
+  const std::vector<double> z = RandomPoint(tr, 6);
+  const std::vector<double> no_multipliers(static_cast<std::size_t>(tr.num_constraints()), 0.0);
+  const Eigen::MatrixXd H = DenseHessian(&tr, z, 2.0, no_multipliers);
+  const Eigen::MatrixXd H_fd = NumericLagrangianHessian(&tr, z, 2.0, no_multipliers);
   EXPECT_LT((H - H_fd).cwiseAbs().maxCoeff() / std::max(1.0, H_fd.cwiseAbs().maxCoeff()), 1e-6);
 }
 
