@@ -288,3 +288,4 @@ ToStatus StrideOptimizer::Solve(double t0, const StateVector& x0) {
 }
 
 }  // namespace surefoot::mpc
+

@@ -43,7 +43,7 @@ struct ToSettings {
   double dt_s = 0.1;           ///< TO time step; N = ceil(horizon / dt) intervals of horizon / N
   ToHessian hessian = ToHessian::kExact;
   InequalityTreatment inequalities;
-  int max_iterations = 200;    ///< Ipopt's max_iter
+  int max_iterations = 100;    ///< Ipopt's max_iter (the flat stride takes about 5)
   double tolerance = 1e-6;     ///< Ipopt's tol (scaled KKT error)
   double max_cpu_time_s = 10.0;
   int print_level = 0;         ///< Ipopt's print_level 0..12; 0 prints nothing at all
