@@ -1,0 +1,68 @@
+#pragma once
+/// @file
+/// The controller assembly of one rt cycle, the same under the real-time scheduler and under
+/// lock-step: a pure step from the cycle's measurement to its command (safety check ->
+/// controller -> safety filter); `RunHalCycle` wires it between hal Read and hal Write. Until the
+/// WBC exists the controller is the staged stand-up (StandUpController towards the nominal
+/// stance, then hold), the controlled sit-down (towards DaemonConfig::sit_pose, then damping)
+/// and damping.
+
+#include <chrono>
+#include <cstdint>
+
+#include "config/controller_config.h"
+#include "config/robot_config.h"
+#include "daemon/daemon_config.h"
+#include "daemon/daemon_state.h"
+#include "daemon/safety_supervisor.h"
+#include "daemon/stand_up_controller.h"
+#include "hal/hardware.h"
+
+namespace surefoot::daemon {
+
+/// An identity (non-copyable): the controller's state from cycle to cycle.
+class RtCycle {
+ public:
+  /// Throws std::invalid_argument, naming the field, the value and the allowed range, if the
+  /// sit pose lies outside the joint limits, stand_up.duration_s or the sit-down duration is not
+  /// positive, or a config is otherwise invalid.
+  RtCycle(const config::RobotConfig& robot, const config::ControllerConfig& controller,
+          const DaemonConfig& daemon);
+  RtCycle(const RtCycle&) = delete;
+  RtCycle& operator=(const RtCycle&) = delete;
+
+  /// Real-time: one cycle at time `now` (monotonic or simulated; it must advance) on the
+  /// `measured` state that hal Read returned with `read_status`. Acts on `intent` when its
+  /// sequence changed; a change of `estops` (a count of e-stop requests) latches an e-stop.
+  /// `timing` is copied into the state as the loop's timing so far. The command to write is
+  /// `state().command`.
+  const DaemonState& Step(std::chrono::nanoseconds now, const hal::RobotState& measured,
+                          hal::CycleStatus read_status, const OperatorIntent& intent,
+                          std::uint64_t estops, const LoopTiming& timing);
+  /// Real-time: hal Write's result for this cycle's command (judged by the next cycle).
+  void RecordWrite(hal::CycleStatus status) { state_.write_status = status; }
+
+  const DaemonState& state() const { return state_; }
+
+ private:
+  void Apply(Request request, std::chrono::nanoseconds now);
+
+  SafetySupervisor safety_;
+  StandUpController stand_up_;
+  JointArray nominal_stance_;
+  JointArray sit_pose_;
+  std::chrono::nanoseconds stand_up_duration_;
+  std::chrono::nanoseconds sit_down_duration_;
+  std::uint64_t seen_estops_ = 0;
+  std::uint64_t seen_resets_ = 0;
+  DaemonState state_;
+};
+
+/// Real-time: one cycle on real hardware: hal Read into `*measured` (a buffer of the caller's),
+/// RtCycle::Step, hal Write of the command, RtCycle::RecordWrite. Precondition: the hardware is
+/// active.
+const DaemonState& RunHalCycle(hal::Hardware& hardware, hal::RobotState* measured, RtCycle& cycle,
+                               std::chrono::nanoseconds now, const OperatorIntent& intent,
+                               std::uint64_t estops, const LoopTiming& timing);
+
+}  // namespace surefoot::daemon
