@@ -20,7 +20,8 @@ if(TARGET surefoot_daemon)
   surefoot_add_benchmark(bench_jitter SOURCES bench_jitter.cc DEPS surefoot::daemon)
 endif()
 
-# mpc: one real-time SQP iteration of the 67-stage crawl MPC (median, p99).
+# mpc: one real-time SQP iteration of the 67-stage crawl MPC (median, p99); the same problem and
+# the full-stride TO by Ipopt (mpc/to).
 if(TARGET surefoot_mpc_sqp)
-  surefoot_add_benchmark(bench_mpc SOURCES bench_mpc.cc DEPS surefoot::mpc_sqp)
+  surefoot_add_benchmark(bench_mpc SOURCES bench_mpc.cc DEPS surefoot::mpc_sqp surefoot::mpc_to)
 endif()

@@ -4,6 +4,12 @@
 // thread CPU time (the honest "one core" figure on a shared machine, where other processes'
 // time lands in the wall time) and reports their median and p99 (target p99 <= 5 ms).
 //   build/release/bench/bench_mpc --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//
+// The Ipopt part (mpc/to): the same 67-stage problem solved to convergence by Ipopt with the
+// inequalities as the SQP's relaxed barriers (the same NLP), for the ratio to one SQP iteration;
+// and the full-stride TO (4.0 s, target 10 cm ahead, hard inequalities) at TO time steps of
+// 100, 50 and 15 ms, with Ipopt's iteration count and the NLP's size.
+//   build/release/bench/bench_mpc --benchmark_filter='Ipopt|StrideTo'
 
 #include <time.h>
 
@@ -15,6 +21,7 @@
 
 #include "mpc/ocp/problem.h"
 #include "mpc/sqp/sqp_solver.h"
+#include "mpc/to/stride_optimizer.h"
 #include "tests/mpc/mpc_test_util.h"
 
 namespace surefoot::mpc {
@@ -77,6 +84,84 @@ void BM_SqpIterationCrawl(benchmark::State& state) {
   state.counters["stages"] = solver.num_stages();
 }
 BENCHMARK(BM_SqpIterationCrawl)->Unit(benchmark::kMillisecond)->MinTime(4.0);
+
+// ---- mpc/to: Ipopt ------------------------------------------------------------------------------
+
+// Times repeated Ipopt solves of `problem` from x0 at t = 0 and reports wall and thread CPU
+// median and p99, the first solve (which also finds the sparsity patterns), Ipopt's iterations
+// and the NLP's size.
+void RunIpoptSolves(benchmark::State& state, const OptimalControlProblem& problem,
+                    const StateVector& x0, const ToSettings& settings) {
+  StrideOptimizer optimizer(problem, settings);
+  std::vector<double> wall_ms, cpu_ms;
+  double first_ms = -1.0;
+  for (auto _ : state) {
+    const double cpu_begin = ThreadCpuMs();
+    const auto begin = std::chrono::steady_clock::now();
+    const ToStatus status = optimizer.Solve(0.0, x0);
+    const auto end = std::chrono::steady_clock::now();
+    const double wall = std::chrono::duration<double, std::milli>(end - begin).count();
+    benchmark::DoNotOptimize(status);
+    if (!IsUsable(status)) {
+      state.SkipWithError(optimizer.info().message.c_str());
+      break;
+    }
+    if (first_ms < 0.0) {
+      first_ms = wall;
+      continue;  // the steady state (patterns known) is what the figures report
+    }
+    cpu_ms.push_back(ThreadCpuMs() - cpu_begin);
+    wall_ms.push_back(wall);
+  }
+  if (wall_ms.empty()) return;
+  std::sort(wall_ms.begin(), wall_ms.end());
+  std::sort(cpu_ms.begin(), cpu_ms.end());
+  state.counters["median_ms"] = Quantile(wall_ms, 0.5);
+  state.counters["p99_ms"] = Quantile(wall_ms, 0.99);
+  state.counters["cpu_median_ms"] = Quantile(cpu_ms, 0.5);
+  state.counters["cpu_p99_ms"] = Quantile(cpu_ms, 0.99);
+  state.counters["first_ms"] = first_ms;
+  state.counters["iterations"] = optimizer.info().iterations;
+  state.counters["intervals"] = optimizer.num_intervals();
+  state.counters["variables"] = optimizer.info().num_variables;
+  state.counters["constraints"] = optimizer.info().num_constraints;
+}
+
+// The paper's stride: crawl from FR, 4.0 s, base target 10 cm ahead.
+Plan MakeStridePlan(const StateVector& x_start) {
+  config::GaitConfig gait;
+  CrawlRequest request;
+  request.first_leg = 0;
+  request.base_displacement_B = Vector3(gait.target_distance_m, 0.0, 0.0);
+  return MakeCrawlPlan(testing::AliengoCentroidal(), x_start, 0.0, gait, request);
+}
+
+// The MPC's 1.0 s / 0.015 s problem (67 stages) solved to convergence by Ipopt, barriers soft.
+void BM_IpoptMpcProblem(benchmark::State& state) {
+  const config::MpcConfig mpc = testing::TestMpcConfig();
+  OptimalControlProblem problem = MakeLocomotionProblem(testing::AliengoCentroidal(), mpc);
+  const StateVector x_start = testing::NominalStandingState();
+  problem.plan = MakeStridePlan(x_start);
+  ToSettings settings;
+  settings.horizon_s = mpc.horizon_s;
+  settings.dt_s = mpc.dt_s;
+  settings.inequalities.hard = false;
+  RunIpoptSolves(state, problem, x_start, settings);
+}
+BENCHMARK(BM_IpoptMpcProblem)->Unit(benchmark::kMillisecond)->MinTime(4.0);
+
+// The full-stride TO with the TO time step state.range(0) in ms.
+void BM_StrideTo(benchmark::State& state) {
+  OptimalControlProblem problem =
+      MakeLocomotionProblem(testing::AliengoCentroidal(), testing::TestMpcConfig());
+  const StateVector x_start = testing::NominalStandingState();
+  problem.plan = MakeStridePlan(x_start);
+  ToSettings settings;
+  settings.dt_s = 1e-3 * static_cast<double>(state.range(0));
+  RunIpoptSolves(state, problem, x_start, settings);
+}
+BENCHMARK(BM_StrideTo)->Arg(100)->Arg(50)->Unit(benchmark::kMillisecond)->MinTime(4.0);
+BENCHMARK(BM_StrideTo)->Arg(15)->Unit(benchmark::kMillisecond)->Iterations(4);
 
 }  // namespace
 }  // namespace surefoot::mpc
