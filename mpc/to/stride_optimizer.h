@@ -7,10 +7,18 @@
 /// probing constraints stay soft, as the paper has them).
 ///
 /// Hessian: by default the exact Hessian of the Lagrangian, by forward differences of the
-/// analytic first derivatives node by node (the problem provides first derivatives only). The
-/// curvature of the dynamics and of the contact constraints matters here: with the cost's
-/// Gauss-Newton Hessian alone (what an SQP uses) or Ipopt's L-BFGS the full stride takes hundreds
-/// of iterations or does not converge, with the exact one it converges in tens (bench/bench_to.cc).
+/// analytic first derivatives node by node (the problem provides first derivatives only), about
+/// 24 gradient evaluations per node thanks to a column grouping. The curvature of the dynamics
+/// (d x f, w x d) and of the foot velocities (J(q) qd) matters here: on the flat 4.0 s stride the
+/// exact Hessian converges in 4 iterations, while the cost's Gauss-Newton Hessian alone (what the
+/// SQP uses) and Ipopt's L-BFGS both stop at 300 iterations without converging.
+///
+/// Time step: 0.1 s by default. The flat stride then solves in about 60 ms of CPU (40 intervals,
+/// 1944 variables); at 0.05 s it takes about 120 ms and at the MPC's 0.015 s about 400 ms
+/// (bench/bench_mpc.cc, BM_StrideTo). With explicit Euler and a swing that follows its normal
+/// velocity reference, a coarser step lands the feet a little above the plane (about 3 cm at
+/// 0.1 s, 1.5 cm at 0.05 s): the tangential touch-down positions and the forces are what the
+/// probing uses.
 ///
 /// Touch-down positions: the foot positions at the first stance node after each swing, p_WF(x_k)
 /// by the leg kinematics of the joint positions in the state. They are free in the tangential
@@ -19,7 +27,8 @@
 /// foothold variables would only add the equality p = p_WF(x_k).
 ///
 /// Not real-time: Solve allocates (Ipopt does) and takes tens of milliseconds; run it on a
-/// worker. Ipopt prints nothing unless ToSettings::print_level > 0.
+/// worker. Ipopt 3.11 with MUMPS is not re-entrant: one Solve at a time per process. Ipopt
+/// prints nothing unless ToSettings::print_level > 0, and reads no ipopt.opt file.
 
 #include <memory>
 #include <string>
@@ -40,16 +49,18 @@ enum class ToHessian {
 /// Settings of the stride TO. A value.
 struct ToSettings {
   double horizon_s = 4.0;      ///< the stride (config::GaitConfig::stride_duration_s)
-  double dt_s = 0.1;           ///< TO time step; N = ceil(horizon / dt) intervals of horizon / N
+  double dt_s = 0.1;           ///< TO time step (see the file comment); N = ceil(horizon / dt)
+                               ///< intervals of horizon / N
   ToHessian hessian = ToHessian::kExact;
   InequalityTreatment inequalities;
-  int max_iterations = 100;    ///< Ipopt's max_iter (the flat stride takes about 5)
+  int max_iterations = 100;    ///< Ipopt's max_iter (flat stride: 4; with active regions: ~20)
   double tolerance = 1e-6;     ///< Ipopt's tol (scaled KKT error)
   double max_cpu_time_s = 10.0;
   int print_level = 0;         ///< Ipopt's print_level 0..12; 0 prints nothing at all
 };
 
-/// Why a solve ended; Ipopt's ApplicationReturnStatus mapped one to one.
+/// Why a solve ended: Ipopt's ApplicationReturnStatus (its exception, memory and internal error
+/// codes all become kInternalError).
 enum class ToStatus {
   kSolved,                   ///< usable: converged to the tolerance
   kSolvedToAcceptableLevel,  ///< usable: converged to Ipopt's acceptable tolerance

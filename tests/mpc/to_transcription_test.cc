@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "mpc/ocp/problem.h"
@@ -298,6 +300,46 @@ TEST_F(ToTranscriptionTest, InequalityRowsAreTheFrictionConesAndFootPlacements) 
   const auto inequalities = std::count_if(gu.begin(), gu.end(), [](double v) { return v > 0.0; });
   EXPECT_EQ(inequalities, expected_inequalities);
   EXPECT_EQ(static_cast<int>(gu.size()) - inequalities, expected_equalities);
+}
+
+TEST_F(ToTranscriptionTest, PatternsOfANodeKindHoldForOtherRegions) {
+  // The first Setup learns the patterns of each kind of node with axis-aligned regions; the
+  // second reuses them with rotated regions, whose rows have more non-zeros. The Jacobian must
+  // still be complete.
+  StrideTranscription tr(problem_, InequalityTreatment{});
+  tr.Setup(0.0, x0_, 8, 0.1);
+  const int kinds = tr.num_node_kinds();
+  for (int j = 0; j < problem_.plan.schedule.num_swings(); ++j) {
+    TouchdownTarget& td = problem_.plan.touchdowns[static_cast<std::size_t>(j)];
+    const Eigen::Rotation2Dd rot(0.5);
+    for (int i = 0; i < 4; ++i) {
+      const Vector2 n = rot * td.region.A.row(i).head<2>().transpose();
+      td.region.A.row(i) << n.x(), n.y(), 0.0;
+      td.region.b(i) = 0.05 - n.dot(td.p_WF.head<2>());
+    }
+  }
+  tr.Setup(0.0, x0_, 8, 0.1);
+  EXPECT_EQ(tr.num_node_kinds(), kinds);
+  const std::vector<double> z = RandomPoint(tr, 9);
+  const Eigen::MatrixXd J = DenseJacobian(&tr, z);
+  Eigen::MatrixXd J_fd(J.rows(), J.cols());
+  constexpr double kStep = 1e-6;
+  for (int i = 0; i < tr.num_variables(); ++i) {
+    std::vector<double> zp = z, zm = z;
+    zp[static_cast<std::size_t>(i)] += kStep;
+    zm[static_cast<std::size_t>(i)] -= kStep;
+    J_fd.col(i) = (Constraints(&tr, zp) - Constraints(&tr, zm)) / (2.0 * kStep);
+  }
+  EXPECT_LT((J - J_fd).cwiseAbs().maxCoeff() / std::max(1.0, J_fd.cwiseAbs().maxCoeff()), 1e-6);
+}
+
+TEST_F(ToTranscriptionTest, DescribesConstraintRows) {
+  StrideTranscription tr(problem_, InequalityTreatment{});
+  tr.Setup(0.0, x0_, 8, 0.1);
+  EXPECT_EQ(tr.DescribeConstraint(3), "node 0 (t = 0 s) dynamics row 3");
+  EXPECT_EQ(tr.DescribeConstraint(kStateDim), "node 0 (t = 0 s) stance_foot_velocity row 0");
+  EXPECT_EQ(tr.DescribeConstraint(tr.num_constraints()),
+            "row " + std::to_string(tr.num_constraints()) + " (not a row of this NLP)");
 }
 
 TEST_F(ToTranscriptionTest, SetupRefusesBadSizes) {
