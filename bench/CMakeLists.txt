@@ -25,3 +25,18 @@ endif()
 if(TARGET surefoot_mpc_sqp)
   surefoot_add_benchmark(bench_mpc SOURCES bench_mpc.cc DEPS surefoot::mpc_sqp surefoot::mpc_to)
 endif()
+
+# dds: command to hand-off, command round trip, telemetry rate sustained; with the daemon's
+# tests' FakeHardware also command and e-stop to the rt thread (tests/dds/rt_wiring.h).
+if(TARGET surefoot_dds_bridge)
+  surefoot_add_benchmark(bench_dds SOURCES bench_dds.cc DEPS surefoot::dds_bridge)
+  if(TARGET surefoot_daemon_testing)
+    target_link_libraries(bench_dds PRIVATE surefoot_daemon_testing)
+    target_compile_definitions(bench_dds PRIVATE SUREFOOT_BENCH_RT_WIRING=1)
+  endif()
+endif()
+
+# sim: real-time factor of the plank scenario with the robot standing (QuickStep and dWorldStep).
+if(TARGET surefoot_sim)
+  surefoot_add_benchmark(bench_sim SOURCES bench_sim.cc DEPS surefoot::sim)
+endif()
