@@ -43,6 +43,7 @@ TEST(ToSqpAgreementTest, SqpAndIpoptReachTheSameOptimum) {
   to_settings.dt_s = mpc.dt_s;
   to_settings.inequalities.hard = false;
   to_settings.tolerance = 1e-9;
+  to_settings.max_cpu_time_s = 600.0;  // room for sanitizer builds
   StrideOptimizer ipopt(problem, to_settings);
   ASSERT_EQ(ipopt.Solve(0.0, x0), ToStatus::kSolved) << ipopt.info().message;
 

@@ -31,6 +31,13 @@ FootholdRegion SquareRegion(const Vector2& centre, double half) {
   return r;
 }
 
+// Default settings, but with room for sanitizer builds (about 100 times slower than release).
+ToSettings TestSettings() {
+  ToSettings s;
+  s.max_cpu_time_s = 600.0;
+  return s;
+}
+
 class ToStrideTest : public ::testing::Test {
  protected:
   ToStrideTest()
@@ -58,7 +65,7 @@ class ToStrideTest : public ::testing::Test {
   const CentroidalModel& model_;
   OptimalControlProblem problem_;
   StateVector x0_;
-  StrideOptimizer optimizer_{problem_, ToSettings{}};
+  StrideOptimizer optimizer_{problem_, TestSettings()};
 };
 
 TEST_F(ToStrideTest, FlatGroundEnvelopeCarriesMoreThanAQuarterOfTheWeight) {
@@ -105,7 +112,7 @@ const CentroidalModel& SymmetricAliengo() {
 TEST(ToMirrorTest, MirroredProbingLegsGiveMirroredEnvelopes) {
   const CentroidalModel& model = SymmetricAliengo();
   OptimalControlProblem problem = MakeLocomotionProblem(model, testing::TestMpcConfig());
-  StrideOptimizer optimizer(problem, ToSettings{});
+  StrideOptimizer optimizer(problem, TestSettings());
   const auto envelope_of = [&](int leg) {
     model::Vector12 q = model::NominalStanceJoints();
     Vector3 p_BF;
@@ -189,7 +196,7 @@ TEST_F(ToStrideTest, UnreachableRegionFailsWithAStatus) {
   td.has_region = true;
   td.region = SquareRegion(td.p_WF.head<2>() + Vector2(0.0, -1.5), 0.02);
   problem_.plan = plan;
-  ToSettings settings;
+  ToSettings settings = TestSettings();
   settings.max_iterations = 40;
   StrideOptimizer optimizer(problem_, settings);
   const ToStatus status = optimizer.Solve(0.0, x0_);
