@@ -1,5 +1,4 @@
-# Tests of sim/. This file is owned by the world branch (simworld); the block below is the terrain
-# branch's part.
+# Tests of sim/ (LABELS sim). The terrain branch (simterrain) owns the block marked as theirs.
 
 # ---- terrain, scenarios, elevation map (branch simterrain) ----
 surefoot_add_gtest(sim_terrain_test
@@ -20,3 +19,7 @@ surefoot_add_gtest(sim_terrain_alloc_test
   DEPS surefoot::sim
   LABELS sim)
 # ---- end simterrain ----
+
+# ---- world, robot, hardware, runner (branch simworld) ----
+surefoot_add_gtest(sim_robot_test SOURCES robot_sim_test.cc DEPS surefoot::sim LABELS sim)
+# ---- end simworld ----
