@@ -1,0 +1,94 @@
+#pragma once
+/// @file
+/// The estimation step of the rt loop: from one hal::RobotState to everything the WBC, the MPC
+/// and the probing state machine read. In order, each cycle:
+///   1. orientation and rate from the IMU; forward kinematics, foot Jacobians and the nonlinear
+///      effects h at the measured joints (base velocity of the previous cycle);
+///   2. the contact force of each foot from the joint torques (contact_force_estimator.h);
+///   3. contact detection against the plan (contact_detector.h), along the surface normal;
+///   4. the base state Kalman filter with the detected stance feet (base_state_estimator.h);
+///   5. the mass matrix and the momentum observer (momentum_observer.h);
+///   6. the surface normal through the latest contacts (surface_normal.h).
+/// One Estimator per thread; it shares one RobotData among the parts, so the model algorithms
+/// run once a cycle.
+
+#include <array>
+#include <chrono>
+
+#include "config/controller_config.h"
+#include "estimation/base_state_estimator.h"
+#include "estimation/contact_detector.h"
+#include "estimation/contact_force_estimator.h"
+#include "estimation/momentum_observer.h"
+#include "estimation/surface_normal.h"
+#include "hal/hardware.h"
+#include "model/algorithms.h"
+#include "model/robot_model.h"
+
+namespace surefoot::estimation {
+
+/// Everything one estimation step produces: a value.
+struct EstimatedState {
+  std::chrono::nanoseconds stamp{0};
+  BaseState base;                      ///< pose, twist, foot positions from the filter
+  model::Vector12 q = model::Vector12::Zero();    ///< joint angles, rad
+  model::Vector12 qd = model::Vector12::Zero();   ///< joint rates, rad/s
+  model::Vector12 tau = model::Vector12::Zero();  ///< measured joint torques, N m
+  /// Foot positions from the kinematics at the estimated base pose, in W.
+  std::array<model::Vector3, model::kNumLegs> p_WF{};
+  /// Quasi-static contact forces (paper's equation), in W, N.
+  std::array<model::Vector3, model::kNumLegs> f_WF{};
+  std::array<LegContact, model::kNumLegs> contact{};  ///< detector output per leg
+  std::array<bool, model::kNumLegs> in_contact{};      ///< debounced contact per leg
+  ExternalForceEstimate external;      ///< momentum observer
+  model::Vector3 surface_normal_W = model::Vector3::UnitZ();
+  model::Vector3 p_WCm = model::Vector3::Zero();  ///< total centre of mass in W
+  bool valid = false;  ///< false until the first Update after Reset, or when a sensor was NaN
+};
+
+/// The estimation step: an identity (non-copyable; it holds a reference to the model).
+class Estimator {
+ public:
+  /// Throws std::invalid_argument for an out-of-range figure of `config` or `settings`, naming
+  /// it. `model` must outlive the Estimator.
+  Estimator(const model::RobotModel& model, const config::EstimationConfig& config,
+            const BaseStateEstimatorSettings& settings = {},
+            const model::Vector3& g_W = model::kGravity_W);
+  Estimator(const Estimator&) = delete;
+  Estimator& operator=(const Estimator&) = delete;
+
+  /// Starts from `state` with the robot standing on flat ground at z = 0: base height from the
+  /// lowest foot (plus the foot radius), x = y = 0, every foot in contact when
+  /// `standing` (else none). Real-time safe.
+  void Reset(const hal::RobotState& state, bool standing);
+
+  /// One cycle. `planned_stance`: which legs the controller means to stand on (for early and
+  /// missing contact, and as the legs the filter and observer treat as stance together with the
+  /// detector's verdict). Real-time safe; a NaN in the measurement keeps the previous estimate and
+  /// marks it invalid.
+  const EstimatedState& Update(const hal::RobotState& state,
+                               const std::array<bool, model::kNumLegs>& planned_stance);
+
+  const EstimatedState& estimate() const { return estimate_; }
+  const model::RobotData& data() const { return data_; }
+  const model::RobotModel& model() const { return model_; }
+
+ private:
+  bool ReadMeasurement(const hal::RobotState& state);
+
+  const model::RobotModel& model_;
+  model::Vector3 g_W_;
+  model::RobotData data_;
+  ContactForceEstimator forces_;
+  ContactDetector detector_;
+  BaseStateEstimator filter_;
+  MomentumObserver observer_;
+  SurfaceNormalEstimator surface_;
+  EstimatedState estimate_;
+  model::Matrix3 R_WB_ = model::Matrix3::Identity();
+  model::Vector3 w_B_ = model::Vector3::Zero();
+  model::Vector3 f_B_ = model::Vector3::Zero();
+  std::chrono::nanoseconds last_stamp_{0};
+};
+
+}  // namespace surefoot::estimation

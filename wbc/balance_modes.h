@@ -1,0 +1,128 @@
+#pragma once
+/// @file
+/// The WBC's modes, as references for WholeBodyController (whole_body_controller.h):
+/// - stand: all four feet in stance, the base level at the stand height above the stance feet,
+///   holding the horizontal position and yaw it had when the mode began;
+/// - three-leg stance with one foot lifted (the state every probe starts from, paper Sec. II-D
+///   step 4): the CoM first moves into the support triangle of the other three feet with a
+///   margin, the leg is unloaded gradually, the foot is lifted and held; on request it is put
+///   down again (down to its lift-off point, then a little lower until contact), loaded
+///   gradually, and the CoM returns;
+/// - track: a reference given from outside each cycle (the MPC's policy), passed through.
+/// Timing uses the estimate's stamps.
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <string_view>
+
+#include "estimation/estimator.h"
+#include "model/robot_model.h"
+#include "wbc/whole_body_controller.h"
+
+namespace surefoot::wbc {
+
+enum class WbcMode : std::uint8_t { kStand = 0, kThreeLegStance, kTrack };
+
+/// Phases of the three-leg stance, in order.
+enum class LiftPhase : std::uint8_t {
+  kNone = 0,   ///< not in three-leg stance
+  kShiftCom,   ///< moving the CoM into the support triangle of the other three feet
+  kUnload,     ///< ramping the leg's normal force down to zero
+  kLift,       ///< raising the foot
+  kHold,       ///< holding the foot up (until RequestPutDown)
+  kLower,      ///< lowering the foot to its lift-off point and below, until contact
+  kReload,     ///< ramping the leg's normal force up again
+  kShiftBack,  ///< moving the CoM back to the four-leg stand position (then stand)
+};
+
+std::string_view ToString(WbcMode mode);
+std::string_view ToString(LiftPhase phase);
+
+/// Figures of the modes (project values): a value. Validate() says what is out of range.
+struct BalanceSettings {
+  double stand_height_m = 0.40;      ///< trunk origin above the stance feet's ground, (0.1, 0.7)
+  double com_margin_m = 0.05;        ///< CoM distance inside the support triangle, >= 0
+  double shift_duration_s = 1.0;     ///< CoM shift into / out of the triangle, > 0
+  double unload_duration_s = 0.3;    ///< > 0
+  double lift_height_m = 0.08;       ///< foot raised this far above its lift-off point, > 0
+  double lift_duration_s = 0.5;      ///< > 0
+  double lower_duration_s = 0.6;     ///< from the hold down to `press_depth_m` below lift-off, > 0
+  double press_depth_m = 0.02;       ///< how far below the lift-off point the descent aims, >= 0
+  double reload_duration_s = 0.3;    ///< > 0
+  double reload_force_n = 200.0;     ///< normal-force cap reached at the end of the reload, > 0
+  double height_change_duration_s = 1.0;  ///< stand height transition at Start, > 0
+};
+
+/// Throws std::invalid_argument naming the field and value of an out-of-range figure.
+void Validate(const BalanceSettings& settings);
+
+/// The mode logic: a value (copyable, no heap). It reads the model for the foot radius.
+class BalanceModes {
+ public:
+  /// Validates `settings` (throws std::invalid_argument). `model` must outlive it.
+  BalanceModes(const model::RobotModel& model, const BalanceSettings& settings = {});
+
+  /// Enters stand from the estimated state: holds the current x, y and yaw, and moves the height
+  /// to the stand height over height_change_duration_s.
+  void Start(const estimation::EstimatedState& state);
+
+  /// Begins the three-leg stance lifting `leg` (0..3). Only from stand (returns false otherwise).
+  bool RequestLiftFoot(int leg);
+  /// Puts the lifted foot down. Only while it is held (returns false otherwise).
+  bool RequestPutDown();
+  /// Switches to tracking `reference` (SetTrackingReference) from the next Update; only from
+  /// stand. Returns false otherwise.
+  bool RequestTrack();
+  /// Back to stand from tracking, at the current position.
+  void RequestStand();
+  /// The reference passed through in track mode.
+  void SetTrackingReference(const WbcReference& reference) { track_ = reference; }
+
+  /// The reference for this cycle. `last` is the WBC's previous output (the leg's force at the
+  /// start of unloading). Real-time safe.
+  const WbcReference& Update(const estimation::EstimatedState& state, const WbcOutput& last);
+
+  WbcMode mode() const { return mode_; }
+  LiftPhase phase() const { return phase_; }
+  /// The lifted (or about to be lifted) leg; -1 when none.
+  int lifted_leg() const { return leg_; }
+  const WbcReference& reference() const { return reference_; }
+  /// The stand reference (base pose held in stand), for building a tracking reference around it.
+  const WbcReference& stand_reference() const { return stand_; }
+  /// Stance legs the current reference plans (for the estimator's planned_stance).
+  const std::array<bool, model::kNumLegs>& planned_stance() const { return reference_.stance; }
+  const BalanceSettings& settings() const { return settings_; }
+
+ private:
+  double Elapsed(const estimation::EstimatedState& state) const;
+  void EnterPhase(LiftPhase phase, const estimation::EstimatedState& state);
+  double GroundHeight(const estimation::EstimatedState& state) const;
+  void UpdateStand(const estimation::EstimatedState& state);
+  void UpdateThreeLeg(const estimation::EstimatedState& state, const WbcOutput& last);
+
+  const model::RobotModel* model_;
+  BalanceSettings settings_;
+  WbcMode mode_ = WbcMode::kStand;
+  LiftPhase phase_ = LiftPhase::kNone;
+  int leg_ = -1;
+  bool put_down_requested_ = false;
+  bool track_requested_ = false;
+  std::chrono::nanoseconds phase_start_{0};
+  // Stand: the held horizontal position and yaw, and the height transition.
+  Eigen::Vector2d stand_xy_ = Eigen::Vector2d::Zero();
+  double stand_yaw_ = 0.0;
+  double start_height_ = 0.0;
+  std::chrono::nanoseconds stand_start_{0};
+  // Three-leg stance.
+  Eigen::Vector2d shift_from_ = Eigen::Vector2d::Zero();  // base x, y at the start of a shift
+  Eigen::Vector2d shift_to_ = Eigen::Vector2d::Zero();
+  double unload_from_n_ = 0.0;
+  model::Vector3 p_liftoff_ = model::Vector3::Zero();
+  model::Vector3 p_lower_from_ = model::Vector3::Zero();
+  WbcReference stand_;
+  WbcReference track_;
+  WbcReference reference_;
+};
+
+}  // namespace surefoot::wbc
