@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 
+#include "estimation/leg_vectors.h"
 #include "model/robot_model.h"
 
 namespace surefoot::estimation {
@@ -46,7 +47,7 @@ struct BaseState {
   model::Vector3 v_WB = model::Vector3::Zero();  ///< velocity of the base origin, in W, m/s
   model::Vector3 w_WB = model::Vector3::Zero();  ///< angular velocity of B, in W, rad/s
   model::Vector3 w_B = model::Vector3::Zero();   ///< the same in B (the IMU's rate)
-  std::array<model::Vector3, model::kNumLegs> p_WF{};  ///< estimated foot positions in W
+  LegVectors p_WF = ZeroLegVectors();  ///< estimated foot positions in W
   /// Generalised velocity (v_B, w_B, qd) as model/ wants it.
   model::Vector18 v = model::Vector18::Zero();
 };

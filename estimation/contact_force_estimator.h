@@ -15,6 +15,7 @@
 
 #include <array>
 
+#include "estimation/leg_vectors.h"
 #include "model/robot_model.h"
 
 namespace surefoot::estimation {
@@ -40,7 +41,7 @@ class ContactForceEstimator {
   bool valid(int leg) const { return valid_[static_cast<std::size_t>(leg)]; }
 
  private:
-  std::array<model::Vector3, model::kNumLegs> f_WF_{};
+  LegVectors f_WF_ = ZeroLegVectors();
   std::array<bool, model::kNumLegs> valid_{};
 };
 

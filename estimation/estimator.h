@@ -23,6 +23,7 @@
 #include "estimation/surface_normal.h"
 #include "hal/hardware.h"
 #include "model/algorithms.h"
+#include "estimation/leg_vectors.h"
 #include "model/robot_model.h"
 
 namespace surefoot::estimation {
@@ -35,9 +36,9 @@ struct EstimatedState {
   model::Vector12 qd = model::Vector12::Zero();   ///< joint rates, rad/s
   model::Vector12 tau = model::Vector12::Zero();  ///< measured joint torques, N m
   /// Foot positions from the kinematics at the estimated base pose, in W.
-  std::array<model::Vector3, model::kNumLegs> p_WF{};
+  LegVectors p_WF = ZeroLegVectors();
   /// Quasi-static contact forces (paper's equation), in W, N.
-  std::array<model::Vector3, model::kNumLegs> f_WF{};
+  LegVectors f_WF = ZeroLegVectors();
   std::array<LegContact, model::kNumLegs> contact{};  ///< detector output per leg
   std::array<bool, model::kNumLegs> in_contact{};      ///< debounced contact per leg
   ExternalForceEstimate external;      ///< momentum observer

@@ -20,6 +20,7 @@
 
 #include <array>
 
+#include "estimation/leg_vectors.h"
 #include "model/robot_model.h"
 
 namespace surefoot::estimation {
@@ -33,9 +34,9 @@ struct ExternalForceEstimate {
   model::Vector6 wrench_W = model::Vector6::Zero();
   /// Contact force of each stance leg (dynamic estimate, inertia included), in W, N; zero for a
   /// swing leg or a singular leg.
-  std::array<model::Vector3, model::kNumLegs> f_WF{};
+  LegVectors f_WF = ZeroLegVectors();
   /// Disturbance torque of each swing leg's joints, N m (zero for stance legs).
-  std::array<model::Vector3, model::kNumLegs> tau_leg{};
+  LegVectors tau_leg = ZeroLegVectors();
 };
 
 /// Generalised-momentum observer: a value (copyable, no heap).

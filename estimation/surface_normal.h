@@ -7,6 +7,7 @@
 
 #include <array>
 
+#include "estimation/leg_vectors.h"
 #include "model/robot_model.h"
 
 namespace surefoot::estimation {
@@ -38,7 +39,7 @@ class SurfaceNormalEstimator {
   bool has_contact(int leg) const { return has_[static_cast<std::size_t>(leg)]; }
 
  private:
-  std::array<model::Vector3, model::kNumLegs> points_{};
+  LegVectors points_ = ZeroLegVectors();
   std::array<bool, model::kNumLegs> has_{};
   model::Vector3 normal_W_ = model::Vector3::UnitZ();
   model::Vector3 point_W_ = model::Vector3::Zero();

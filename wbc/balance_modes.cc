@@ -28,6 +28,9 @@ Blend CalcBlend(double elapsed_s, double duration_s) {
   return b;
 }
 
+// Width of the normal-force band the reloading foot is held in, N.
+constexpr double kReloadBand = 10.0;
+
 double YawOf(const model::Matrix3& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
 model::Matrix3 YawRotation(double yaw) {
@@ -264,7 +267,14 @@ void BalanceModes::UpdateThreeLeg(const estimation::EstimatedState& state, const
   if (phase_ == LiftPhase::kUnload) {
     r.max_normal_force_n[k] = (1.0 - CalcBlend(t, settings_.unload_duration_s).s) * unload_from_n_;
   } else if (phase_ == LiftPhase::kReload) {
-    r.max_normal_force_n[k] = CalcBlend(t, settings_.reload_duration_s).s * settings_.reload_force_n;
+    // The foot's load follows the ramp within a narrow band, so that it rises steadily from zero
+    // whatever share the wrench alone would give it.
+    const double press = CalcBlend(t, settings_.reload_duration_s).s * settings_.reload_force_n;
+    r.min_normal_force_n[k] = press;
+    r.max_normal_force_n[k] = press + kReloadBand;
+  } else if (phase_ == LiftPhase::kShiftBack) {
+    // The QP loads the leg more as the CoM comes back; the press fades out meanwhile.
+    r.min_normal_force_n[k] = (1.0 - shift.s) * settings_.reload_force_n;
   }
   if (phase_ == LiftPhase::kLift) {
     const Blend b = CalcBlend(t, settings_.lift_duration_s);

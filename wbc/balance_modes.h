@@ -32,7 +32,7 @@ enum class LiftPhase : std::uint8_t {
   kLift,       ///< raising the foot
   kHold,       ///< holding the foot up (until RequestPutDown)
   kLower,      ///< lowering the foot to its lift-off point and below, until contact
-  kReload,     ///< ramping the leg's normal force up again
+  kReload,     ///< pressing the foot down with a rising normal force
   kShiftBack,  ///< moving the CoM back to the four-leg stand position (then stand)
 };
 
@@ -49,8 +49,10 @@ struct BalanceSettings {
   double lift_duration_s = 0.5;      ///< > 0
   double lower_duration_s = 0.6;     ///< from the hold down to `press_depth_m` below lift-off, > 0
   double press_depth_m = 0.02;       ///< how far below the lift-off point the descent aims, >= 0
-  double reload_duration_s = 0.3;    ///< > 0
-  double reload_force_n = 200.0;     ///< normal-force cap reached at the end of the reload, > 0
+  double reload_duration_s = 0.2;    ///< > 0
+  /// Normal force the put-down foot is pressed with at the end of the reload (about its share of
+  /// the weight), released as the CoM moves back, N, > 0.
+  double reload_force_n = 60.0;
   double height_change_duration_s = 1.0;  ///< stand height transition at Start, > 0
 };
 

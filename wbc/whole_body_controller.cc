@@ -162,7 +162,7 @@ bool WholeBodyController::DistributeForces(const estimation::EstimatedState& sta
     A_.block<3, 3>(0, 3 * i).setIdentity();
     A_.block<3, 3>(3, 3 * i) = Skew(p_CF);
     const double f_max = std::min(config_.max_normal_force_n, std::max(0.0, reference.max_normal_force_n[k]));
-    const double f_min = std::min(config_.min_normal_force_n, f_max);
+    const double f_min = std::min(std::max(config_.min_normal_force_n, reference.min_normal_force_n[k]), f_max);
     const int r = kRowsPerLeg * i;
     A_in_.block<1, 3>(r + 0, 3 * i) = n.transpose();
     b_in_[r + 0] = f_min;

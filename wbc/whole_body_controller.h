@@ -27,6 +27,7 @@
 #include "config/controller_config.h"
 #include "estimation/estimator.h"
 #include "model/algorithms.h"
+#include "estimation/leg_vectors.h"
 #include "model/robot_model.h"
 #include "wbc/qp/dense_qp_solver.h"
 
@@ -63,16 +64,20 @@ struct WbcReference {
   model::Vector3 dw_WB = model::Vector3::Zero();  ///< angular acceleration feed-forward, rad/s^2
   std::array<bool, model::kNumLegs> stance{true, true, true, true};  ///< stance (true) or swing
   /// Reference contact forces (the QP's bias), N; ignored for swing legs.
-  std::array<model::Vector3, model::kNumLegs> f_WF{};
-  /// Per-leg cap of the normal force, N (below WbcConfig::max_normal_force_n it unloads or loads
-  /// a leg gradually); the QP's lower bound becomes min(min_normal_force_n, this cap).
+  estimation::LegVectors f_WF = estimation::ZeroLegVectors();
+  /// Per-leg cap of the normal force, N (below WbcConfig::max_normal_force_n it unloads a leg
+  /// gradually).
   std::array<double, model::kNumLegs> max_normal_force_n{
       std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
       std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  /// Per-leg floor of the normal force, N (loads a leg that the wrench alone would leave light,
+  /// as when a foot is put down or pressed); the QP's lower bound is the larger of this and
+  /// min_normal_force_n, capped by the leg's upper bound.
+  std::array<double, model::kNumLegs> min_normal_force_n{0.0, 0.0, 0.0, 0.0};
   /// Swing foot position, velocity and acceleration (the last is not used yet), in W.
-  std::array<model::Vector3, model::kNumLegs> p_WF{};
-  std::array<model::Vector3, model::kNumLegs> v_WF{};
-  std::array<model::Vector3, model::kNumLegs> a_WF{};
+  estimation::LegVectors p_WF = estimation::ZeroLegVectors();
+  estimation::LegVectors v_WF = estimation::ZeroLegVectors();
+  estimation::LegVectors a_WF = estimation::ZeroLegVectors();
 };
 
 /// One WBC step's result: a value.
@@ -81,7 +86,7 @@ struct WbcOutput {
   model::Vector6 wrench_desired_W = model::Vector6::Zero();  ///< (force; torque about CoM), W
   model::Vector6 wrench_compensated_W = model::Vector6::Zero();  ///< observer part subtracted
   model::Vector6 wrench_achieved_W = model::Vector6::Zero();  ///< A f of the QP's forces
-  std::array<model::Vector3, model::kNumLegs> f_WF{};  ///< distributed contact forces, W, N
+  estimation::LegVectors f_WF = estimation::ZeroLegVectors();  ///< distributed contact forces, W, N
   QpStatus qp_status = QpStatus::kOk;
   int qp_iterations = 0;
   int saturated_joints = 0;  ///< joints whose torque was clamped

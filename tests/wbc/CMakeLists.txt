@@ -14,3 +14,10 @@ if(TARGET surefoot_wbc)
   target_compile_definitions(dense_qp_solver_no_alloc_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
   target_compile_options(dense_qp_solver_no_alloc_test PRIVATE -UNDEBUG)
 endif()
+
+# ---- WBC, balance modes, support triangle (branch wbc) ----
+if(TARGET surefoot_wbc)
+  surefoot_add_gtest(whole_body_controller_test SOURCES whole_body_controller_test.cc
+    DEPS surefoot::wbc LABELS wbc)
+endif()
+# ---- end wbc ----

@@ -1,0 +1,143 @@
+#pragma once
+// The in-simulator fixture of the WBC tests: flat ground, the robot placed at the nominal stance
+// (feet touching), SimHardware active, and the WbcController in lock-step at 250 Hz over a
+// 1 kHz world. Ground truth is read for judging only; the controller never sees it.
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+
+#include <ode/ode.h>
+
+#include "config/config_loader.h"
+#include "model/algorithms.h"
+#include "model/robot_model.h"
+#include "sim/robot_sim.h"
+#include "sim/sim_config.h"
+#include "sim/sim_hardware.h"
+#include "sim/world.h"
+#include "wbc/support_polygon.h"
+#include "wbc/wbc_controller.h"
+
+namespace surefoot::wbc::testing {
+
+inline const model::RobotModel& Aliengo() {
+  static const model::RobotModel model =
+      model::RobotModel::LoadFromFile(SUREFOOT_SOURCE_DIR "/config/aliengo.urdf");
+  return model;
+}
+
+/// The shipped controller.yaml with a short stand-up (the robot starts at the stance already).
+inline WbcControllerConfig TestControllerConfig() {
+  WbcControllerConfig config;
+  config.controller = config::LoadControllerConfig(SUREFOOT_SOURCE_DIR "/config/controller.yaml");
+  config.controller.stand_up.duration_s = 0.5;
+  config.balance.stand_height_m = config.controller.gait.nominal_height_m;
+  return config;
+}
+
+class WbcSimRig {
+ public:
+  static constexpr int kStepsPerCycle = 4;  // 1 kHz world, 250 Hz controller
+
+  explicit WbcSimRig(std::uint64_t seed, const WbcControllerConfig& config = TestControllerConfig(),
+                     const sim::SimConfig& sim_config = sim::DefaultSimConfig())
+      : world_(sim_config.world, seed), robot_(Aliengo(), &world_),
+        hardware_(sim::MakeSimHardwareConfig(sim_config, Aliengo()), &world_, &robot_, seed),
+        controller_(Aliengo(), config), data_(Aliengo()) {
+    world_.AddGroundPlane(0.0);
+    model::Isometry3 X_WB = model::Isometry3::Identity();
+    const model::Vector12 q = model::NominalStanceJoints();
+    X_WB.translation().z() = model::CalcStandingHeight(Aliengo(), q);
+    robot_.Place(X_WB, q);
+    hardware_.Init();
+    hardware_.Configure();
+    hardware_.Activate();
+    hardware_.Read(&state_);
+    controller_.Reset(state_);
+  }
+
+  /// One control cycle: Read, Step, Write, then four physics steps.
+  void Cycle() {
+    hardware_.Read(&state_);
+    controller_.Step(state_.stamp, state_, &command_);
+    hardware_.Write(command_);
+    for (int i = 0; i < kStepsPerCycle; ++i) world_.Step();
+    ++cycles_;
+  }
+  /// Cycles for `seconds` of simulated time; `each` (if set) after every cycle.
+  void Run(double seconds, const std::function<void()>& each = {}) {
+    const long n = std::lround(seconds * 250.0);
+    for (long i = 0; i < n; ++i) {
+      Cycle();
+      if (each) each();
+    }
+  }
+  /// Cycles until the WBC has taken over, then `settle_s` more.
+  void RunUntilWbc(double settle_s = 0.5) {
+    while (!controller_.wbc_active() && cycles_ < 5000) Cycle();
+    Run(settle_s);
+  }
+
+  /// A force on the trunk at its centre of mass (N, in W) for every coming physics step until
+  /// cleared (zero).
+  void SetTrunkForce(const model::Vector3& f_W) {
+    trunk_force_ = f_W;
+    if (trunk_hook_ == 0) {
+      trunk_hook_ = world_.AddPreStepHook([this](double) {
+        if (trunk_force_.squaredNorm() > 0.0) {
+          dBodyAddForce(robot_.body(0), trunk_force_.x(), trunk_force_.y(), trunk_force_.z());
+        }
+      });
+    }
+  }
+
+  /// The true centre of mass, in W.
+  model::Vector3 TrueCom() {
+    const sim::RobotTruth& truth = robot_.truth();
+    model::Configuration config{truth.X_WB, truth.q};
+    model::CalcForwardKinematics(Aliengo(), config, &data_);
+    return model::CalcCenterOfMass(Aliengo(), &data_);
+  }
+
+  /// Margin (m) of the true CoM inside the triangle of the true feet other than `lifted`.
+  double TrueSupportMargin(int lifted) {
+    const sim::RobotTruth& truth = robot_.truth();
+    Triangle2 triangle;
+    std::size_t corner = 0;
+    for (int leg = 0; leg < model::kNumLegs; ++leg) {
+      if (leg != lifted) triangle[corner++] = truth.p_WF[static_cast<std::size_t>(leg)].head<2>();
+    }
+    return CalcSupportMargin(triangle, TrueCom().head<2>());
+  }
+
+  double weight() const { return robot_.total_mass() * world_.config().gravity_mps2; }
+  const sim::RobotTruth& truth() const { return robot_.truth(); }
+  WbcController& controller() { return controller_; }
+  sim::World& world() { return world_; }
+  long cycles() const { return cycles_; }
+
+  ~WbcSimRig() {
+    if (trunk_hook_ != 0) world_.RemoveHook(trunk_hook_);
+  }
+
+ private:
+  sim::World world_;
+  sim::RobotSim robot_;
+  sim::SimHardware hardware_;
+  WbcController controller_;
+  model::RobotData data_;
+  hal::RobotState state_;
+  hal::RobotCommand command_;
+  model::Vector3 trunk_force_ = model::Vector3::Zero();
+  int trunk_hook_ = 0;
+  long cycles_ = 0;
+};
+
+/// Roll, pitch, yaw of R (R = Rz(yaw) Ry(pitch) Rx(roll)).
+inline model::Vector3 RollPitchYaw(const model::Matrix3& R) {
+  return {std::atan2(R(2, 1), R(2, 2)), std::asin(-std::clamp(R(2, 0), -1.0, 1.0)),
+          std::atan2(R(1, 0), R(0, 0))};
+}
+
+}  // namespace surefoot::wbc::testing
