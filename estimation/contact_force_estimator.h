@@ -20,6 +20,16 @@
 
 namespace surefoot::estimation {
 
+/// Jacobians of the feet's contact points (3x18, w.r.t. v, in W), the points a foot radius below
+/// each foot centre along the surface normal `n_W`: J_c = J_F - [d]x J_w with d = -radius n_W and
+/// J_w the calf's angular-velocity Jacobian. A ground force acts at the contact point, not at the
+/// centre of the foot sphere; with the centre's Jacobian a friction force f_t would read as a
+/// moment radius * f_t (about 1 N m at 40 N) and bias the estimate. Needs CalcForwardKinematics
+/// and CalcFootJacobians on `data`. Real-time safe.
+void CalcContactJacobians(const model::RobotModel& model, const model::RobotData& data,
+                          const model::Vector3& n_W,
+                          std::array<model::Matrix3x18, model::kNumLegs>* J_WC);
+
 /// Foot contact forces estimated from joint torques: a value (copyable, no heap).
 class ContactForceEstimator {
  public:
@@ -27,8 +37,8 @@ class ContactForceEstimator {
   /// leg): its estimate is reported invalid and zero.
   static constexpr double kMinJacobianDeterminant = 1e-6;
 
-  /// Computes the four estimates. `J_WF`: the floating-base foot Jacobians in W (RobotData::J_WF,
-  /// after CalcFootJacobians); `h`: CalcNonlinearEffects at the same configuration and velocity;
+  /// Computes the four estimates. `J_WF`: the floating-base Jacobians in W of the points where
+  /// the forces act (CalcContactJacobians, or RobotData::J_WF for the foot centres); `h`: CalcNonlinearEffects at the same configuration and velocity;
   /// `tau`: measured joint torques, N m, Surefoot joint order. The forces are those the ground
   /// exerts on each foot, in W, N. Real-time safe.
   void Update(const std::array<model::Matrix3x18, model::kNumLegs>& J_WF, const model::Vector18& h,

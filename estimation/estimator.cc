@@ -95,7 +95,8 @@ const EstimatedState& Estimator::Update(const hal::RobotState& state,
   const model::Vector18 h = model::CalcNonlinearEffects(model_, config, v, g_W_, &data_);
 
   // 2.-3. Contact forces and contact detection along the surface normal.
-  forces_.Update(data_.J_WF, h, estimate_.tau);
+  CalcContactJacobians(model_, data_, surface_.normal_W(), &J_WC_);
+  forces_.Update(J_WC_, h, estimate_.tau);
   estimate_.f_WF = forces_.f_WF();
   detector_.Update(estimate_.f_WF, surface_.normal_W(), planned_stance);
 
@@ -110,10 +111,13 @@ const EstimatedState& Estimator::Update(const hal::RobotState& state,
   filter_.Update(dt, R_WB_, w_B_, f_B_, estimate_.q, estimate_.qd, stance);
   estimate_.base = filter_.state();
 
-  // 5. Momentum observer at the updated velocity (M does not depend on the base pose).
+  // 5. Momentum observer at the updated velocity (M does not depend on the base pose). Its joint
+  // rows are contact forces for every leg that is planned or detected in stance: a planned stance
+  // leg can carry less than the detection threshold and still be on the ground.
   model::CalcMassMatrix(model_, config, &data_);
-  observer_.Update(dt, data_.M, filter_.state().v, h, estimate_.tau, data_.J_WF, R_WB_,
-                   estimate_.in_contact);
+  std::array<bool, model::kNumLegs> loaded{};
+  for (std::size_t k = 0; k < loaded.size(); ++k) loaded[k] = estimate_.in_contact[k] || planned_stance[k];
+  observer_.Update(dt, data_.M, filter_.state().v, h, estimate_.tau, J_WC_, R_WB_, loaded);
   estimate_.external = observer_.estimate();
 
   // 6. Surface normal through the latest contacts. Feet and CoM move with the filter's base

@@ -80,6 +80,7 @@ class Estimator {
   const model::RobotModel& model_;
   model::Vector3 g_W_;
   model::RobotData data_;
+  std::array<model::Matrix3x18, model::kNumLegs> J_WC_{};  // contact-point Jacobians
   ContactForceEstimator forces_;
   ContactDetector detector_;
   BaseStateEstimator filter_;

@@ -158,7 +158,8 @@ bool WholeBodyController::DistributeForces(const estimation::EstimatedState& sta
   for (int i = 0; i < count; ++i) {
     const int leg = stance_legs_[static_cast<std::size_t>(i)];
     const auto k = static_cast<std::size_t>(leg);
-    const model::Vector3 p_CF = data_.p_WF[k] - data_.p_WCm;
+    const model::Vector3 p_CF =
+        data_.p_WF[k] - model_.foot_radius() * n - data_.p_WCm;  // contact point about the CoM
     A_.block<3, 3>(0, 3 * i).setIdentity();
     A_.block<3, 3>(3, 3 * i) = Skew(p_CF);
     const double f_max = std::min(config_.max_normal_force_n, std::max(0.0, reference.max_normal_force_n[k]));
@@ -223,6 +224,7 @@ const WbcOutput& WholeBodyController::Update(const estimation::EstimatedState& s
   model::CalcFootJacobians(model_, config, &data_);
   model::CalcCenterOfMass(model_, &data_);
   h_ = model::CalcNonlinearEffects(model_, config, state.base.v, g_W_, &data_);
+  estimation::CalcContactJacobians(model_, data_, state.surface_normal_W, &J_WC_);
 
   CalcDesiredWrench(state, reference);
   const std::array<model::Vector3, model::kNumLegs> previous_forces = output_.f_WF;
@@ -243,7 +245,8 @@ const WbcOutput& WholeBodyController::Update(const estimation::EstimatedState& s
     const auto J_leg = data_.J_WF[k].block<3, 3>(0, 6 + first);
     model::Vector3 tau_leg = h_.segment<3>(6 + first);
     if (reference.stance[k]) {
-      tau_leg.noalias() -= J_leg.transpose() * output_.f_WF[k];
+      // The ground pushes at the contact point, a foot radius below the foot centre.
+      tau_leg.noalias() -= J_WC_[k].block<3, 3>(0, 6 + first).transpose() * output_.f_WF[k];
     } else {
       const model::Vector3 v_WF = data_.J_WF[k] * v;
       const model::Vector3 f = ApplyBaseGains(R_WB, config_.kp_swing, reference.p_WF[k] - data_.p_WF[k]) +

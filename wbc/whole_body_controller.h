@@ -127,6 +127,7 @@ class WholeBodyController {
   double mass_ = 0.0;
   model::Matrix3 I_B_ = model::Matrix3::Identity();
   model::RobotData data_;
+  std::array<model::Matrix3x18, model::kNumLegs> J_WC_{};  // contact-point Jacobians
   model::Vector18 h_ = model::Vector18::Zero();
   DenseQpSolver solver_;
   // QP workspaces, sized for four stance legs; the solver sees their top-left blocks.

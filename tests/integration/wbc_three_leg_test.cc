@@ -80,11 +80,10 @@ INSTANTIATE_TEST_SUITE_P(EveryLeg, WbcThreeLegTest, ::testing::Values(0, 1, 2, 3
                          });
 
 // Foot drop: the held foot is lowered onto the ground and pressed. "Touch-down" is the first
-// sample from which ODE's normal force on the foot stays above the detector's threshold; the
-// detector must report contact at most 5 samples after it (3 of them the debounce itself, the rest
-// the quasi-static estimate reading a few N below ODE while the load rises: joint stiction that the
-// torque sensors do not see), and never before the foot touches at all.
-TEST(WbcFootDropTest, ContactDetectedWithinFiveSamplesOfTouchDown) {
+// sample from which ODE's normal force on the foot stays above the detector's threshold (the
+// foot first touches with a light load); the detector must report contact at most 3 samples
+// after it, and never before the foot touches at all.
+TEST(WbcFootDropTest, ContactDetectedWithinThreeSamplesOfTouchDown) {
   constexpr int kLeg = 2;  // RR
   WbcSimRig rig(31);
   rig.RunUntilWbc(1.5);
@@ -115,7 +114,7 @@ TEST(WbcFootDropTest, ContactDetectedWithinFiveSamplesOfTouchDown) {
   ASSERT_GE(first_touch, 0);
   EXPECT_GE(detected, first_touch);
   ASSERT_GE(truth_above, 0);
-  EXPECT_LE(detected - truth_above, 5);
+  EXPECT_LE(detected - truth_above, 3);
 }
 
 }  // namespace
