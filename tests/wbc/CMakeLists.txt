@@ -19,5 +19,24 @@ endif()
 if(TARGET surefoot_wbc)
   surefoot_add_gtest(whole_body_controller_test SOURCES whole_body_controller_test.cc
     DEPS surefoot::wbc LABELS wbc)
+
+  # No allocation per cycle in estimation, modes and WBC: this binary compiles those sources and
+  # the model's with Eigen's malloc check (an assertion, hence -UNDEBUG).
+  set(_wbc_rt_sources
+      ${SUREFOOT_SOURCE_ROOT}/model/robot_model.cc ${SUREFOOT_SOURCE_ROOT}/model/algorithms.cc
+      ${SUREFOOT_SOURCE_ROOT}/estimation/contact_force_estimator.cc
+      ${SUREFOOT_SOURCE_ROOT}/estimation/contact_detector.cc
+      ${SUREFOOT_SOURCE_ROOT}/estimation/momentum_observer.cc
+      ${SUREFOOT_SOURCE_ROOT}/estimation/base_state_estimator.cc
+      ${SUREFOOT_SOURCE_ROOT}/estimation/surface_normal.cc
+      ${SUREFOOT_SOURCE_ROOT}/estimation/estimator.cc
+      ${SUREFOOT_SOURCE_ROOT}/wbc/whole_body_controller.cc
+      ${SUREFOOT_SOURCE_ROOT}/wbc/balance_modes.cc
+      ${SUREFOOT_SOURCE_ROOT}/wbc/support_polygon.cc
+      ${SUREFOOT_SOURCE_ROOT}/wbc/qp/dense_qp_solver.cc)
+  surefoot_add_gtest(wbc_no_alloc_test SOURCES wbc_no_alloc_test.cc ${_wbc_rt_sources}
+    DEPS surefoot::config Eigen3::Eigen urdfdom::urdfdom_model LABELS wbc estimation)
+  target_compile_definitions(wbc_no_alloc_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  target_compile_options(wbc_no_alloc_test PRIVATE -UNDEBUG)
 endif()
 # ---- end wbc ----
