@@ -14,3 +14,8 @@ if(TARGET surefoot_wbc)
   # DenseQpSolver on the WBC's force-distribution QP (median and p99 per solve).
   surefoot_add_benchmark(bench_qp SOURCES bench_qp.cc DEPS surefoot::wbc)
 endif()
+
+if(TARGET surefoot_wbc)
+  # One WBC cycle (modes + WholeBodyController) and one Estimator cycle: median and p99.
+  surefoot_add_benchmark(bench_wbc SOURCES bench_wbc.cc DEPS surefoot::wbc surefoot::estimation)
+endif()
