@@ -1,6 +1,10 @@
-# estimation: contact forces from joint torques, contact detection, the momentum observer, the
-# base state Kalman filter, the surface normal, and the per-cycle Estimator that runs them.
+# estimation: contact forces from joint torques and contact detection (more estimators to come).
 surefoot_add_library(estimation
-  SOURCES contact_force_estimator.cc contact_detector.cc momentum_observer.cc
-          base_state_estimator.cc surface_normal.cc estimator.cc
-  DEPS surefoot::model surefoot::hal surefoot::config Eigen3::Eigen)
+  SOURCES contact_estimator.cc
+  DEPS surefoot::model surefoot::config)
+
+# ---- momentum observer, base state filter, surface normal, the per-cycle Estimator (branch wbc) ----
+target_sources(surefoot_estimation PRIVATE
+  contact_jacobians.cc momentum_observer.cc base_state_estimator.cc surface_normal.cc estimator.cc)
+target_link_libraries(surefoot_estimation PUBLIC surefoot::hal Eigen3::Eigen)
+# ---- end wbc ----

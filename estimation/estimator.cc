@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "estimation/contact_jacobians.h"
 #include "model/algorithms.h"
 
 namespace surefoot::estimation {
@@ -52,9 +53,7 @@ void Estimator::Reset(const hal::RobotState& state, bool standing) {
     lowest = leg == 0 ? z : std::min(lowest, z);
   }
   filter_.Reset(model::Vector3(0.0, 0.0, -lowest + model_.foot_radius()), R_WB_, estimate_.q);
-  std::array<bool, model::kNumLegs> contacts{};
-  contacts.fill(standing);
-  detector_.Reset(contacts);
+  detector_.Reset();
   surface_.Reset();
   if (standing) {
     for (int leg = 0; leg < model::kNumLegs; ++leg) {
@@ -68,7 +67,6 @@ void Estimator::Reset(const hal::RobotState& state, bool standing) {
   v.tail<12>() = estimate_.qd;
   observer_.Reset(data_.M, v);
   estimate_.base = filter_.state();
-  estimate_.in_contact = contacts;
   estimate_.surface_normal_W = surface_.normal_W();
   estimate_.valid = true;
 }
@@ -94,18 +92,28 @@ const EstimatedState& Estimator::Update(const hal::RobotState& state,
   model::CalcFootJacobians(model_, config, &data_);
   const model::Vector18 h = model::CalcNonlinearEffects(model_, config, v, g_W_, &data_);
 
-  // 2.-3. Contact forces and contact detection along the surface normal.
+  // 2.-3. Contact forces at the contact points (the paper's equation, leg Jacobian in B) and
+  // contact detection along the surface normal.
   CalcContactJacobians(model_, data_, surface_.normal_W(), &J_WC_);
-  forces_.Update(J_WC_, h, estimate_.tau);
-  estimate_.f_WF = forces_.f_WF();
-  detector_.Update(estimate_.f_WF, surface_.normal_W(), planned_stance);
+  std::array<double, model::kNumLegs> normal{};
+  for (int leg = 0; leg < model::kNumLegs; ++leg) {
+    const auto k = static_cast<std::size_t>(leg);
+    const int first = model::kJointsPerLeg * leg;
+    const model::Matrix3 J_BC_leg = R_WB_.transpose() * J_WC_[k].block<3, 3>(0, 6 + first);
+    model::Vector3 f_B;
+    CalcLegContactForce(J_BC_leg, estimate_.tau.segment<3>(first), h.segment<3>(6 + first), &f_B);
+    estimate_.f_WF[k] = R_WB_ * f_B;  // NaN stays NaN
+    normal[k] = estimate_.f_WF[k].dot(surface_.normal_W());
+  }
+  estimate_.normal_force_n = normal;
+  estimate_.contact_event = detector_.Update(normal);
 
   // 4. Base state: the filter trusts a foot that is both planned and detected in stance.
   std::array<bool, model::kNumLegs> stance{};
   for (int leg = 0; leg < model::kNumLegs; ++leg) {
     const auto k = static_cast<std::size_t>(leg);
-    estimate_.contact[k] = detector_.leg(leg);
     estimate_.in_contact[k] = detector_.in_contact(leg);
+    estimate_.contact_report[k] = detector_.Classify(leg, planned_stance[k]);
     stance[k] = estimate_.in_contact[k] && planned_stance[k];
   }
   filter_.Update(dt, R_WB_, w_B_, f_B_, estimate_.q, estimate_.qd, stance);
@@ -126,7 +134,8 @@ const EstimatedState& Estimator::Update(const hal::RobotState& state,
   for (int leg = 0; leg < model::kNumLegs; ++leg) {
     const auto k = static_cast<std::size_t>(leg);
     estimate_.p_WF[k] = data_.p_WF[k] + shift;
-    if (estimate_.contact[k].touch_down || (estimate_.in_contact[k] && planned_stance[k])) {
+    if (estimate_.contact_event[k] == ContactEvent::kTouchDown ||
+        (estimate_.in_contact[k] && planned_stance[k])) {
       surface_.SetContact(leg, estimate_.p_WF[k]);
     }
   }

@@ -4,8 +4,10 @@
 /// and the probing state machine read. In order, each cycle:
 ///   1. orientation and rate from the IMU; forward kinematics, foot Jacobians and the nonlinear
 ///      effects h at the measured joints (base velocity of the previous cycle);
-///   2. the contact force of each foot from the joint torques (contact_force_estimator.h);
-///   3. contact detection against the plan (contact_detector.h), along the surface normal;
+///   2. the contact force of each foot from the joint torques (contact_estimator.h, the paper's
+///      equation, with the Jacobian of the contact point: contact_jacobians.h);
+///   3. contact detection (contact_estimator.h) along the surface normal, classified against the
+///      plan;
 ///   4. the base state Kalman filter with the detected stance feet (base_state_estimator.h);
 ///   5. the mass matrix and the momentum observer (momentum_observer.h);
 ///   6. the surface normal through the latest contacts (surface_normal.h).
@@ -17,8 +19,7 @@
 
 #include "config/controller_config.h"
 #include "estimation/base_state_estimator.h"
-#include "estimation/contact_detector.h"
-#include "estimation/contact_force_estimator.h"
+#include "estimation/contact_estimator.h"
 #include "estimation/momentum_observer.h"
 #include "estimation/surface_normal.h"
 #include "hal/hardware.h"
@@ -37,10 +38,13 @@ struct EstimatedState {
   model::Vector12 tau = model::Vector12::Zero();  ///< measured joint torques, N m
   /// Foot positions from the kinematics at the estimated base pose, in W.
   LegVectors p_WF = ZeroLegVectors();
-  /// Quasi-static contact forces (paper's equation), in W, N.
+  /// Quasi-static contact forces (paper's equation), in W, N; NaN for a leg whose estimate is not
+  /// valid (singular leg).
   LegVectors f_WF = ZeroLegVectors();
-  std::array<LegContact, model::kNumLegs> contact{};  ///< detector output per leg
-  std::array<bool, model::kNumLegs> in_contact{};      ///< debounced contact per leg
+  std::array<double, model::kNumLegs> normal_force_n{};  ///< along the surface normal, N
+  std::array<bool, model::kNumLegs> in_contact{};          ///< debounced contact per leg
+  std::array<ContactEvent, model::kNumLegs> contact_event{};    ///< touch-down / lift-off
+  std::array<ContactReport, model::kNumLegs> contact_report{};  ///< against the plan
   ExternalForceEstimate external;      ///< momentum observer
   model::Vector3 surface_normal_W = model::Vector3::UnitZ();
   model::Vector3 p_WCm = model::Vector3::Zero();  ///< total centre of mass in W
@@ -59,13 +63,14 @@ class Estimator {
   Estimator& operator=(const Estimator&) = delete;
 
   /// Starts from `state` with the robot standing on flat ground at z = 0: base height from the
-  /// lowest foot (plus the foot radius), x = y = 0, every foot in contact when
-  /// `standing` (else none). Real-time safe.
+  /// lowest foot (plus the foot radius), x = y = 0; when `standing`, the surface normal is fitted
+  /// through the four feet. The detector starts with every foot out of contact (it declares
+  /// contact after its N samples). Real-time safe.
   void Reset(const hal::RobotState& state, bool standing);
 
-  /// One cycle. `planned_stance`: which legs the controller means to stand on (for early and
-  /// missing contact, and as the legs the filter and observer treat as stance together with the
-  /// detector's verdict). Real-time safe; a NaN in the measurement keeps the previous estimate and
+  /// One cycle. `planned_stance`: which legs the controller means to stand on (for the early and
+  /// missing contact reports; the filter uses feet planned and detected in stance, the observer
+  /// feet planned or detected). Real-time safe; a NaN in the measurement keeps the previous estimate and
   /// marks it invalid.
   const EstimatedState& Update(const hal::RobotState& state,
                                const std::array<bool, model::kNumLegs>& planned_stance);
@@ -81,7 +86,6 @@ class Estimator {
   model::Vector3 g_W_;
   model::RobotData data_;
   std::array<model::Matrix3x18, model::kNumLegs> J_WC_{};  // contact-point Jacobians
-  ContactForceEstimator forces_;
   ContactDetector detector_;
   BaseStateEstimator filter_;
   MomentumObserver observer_;

@@ -4,9 +4,14 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "estimation/contact_force_estimator.h"
 
 namespace surefoot::estimation {
+namespace {
+
+// A leg Jacobian block with |det| below this (m^3) is singular: its rows stay unattributed.
+constexpr double kMinJacobianDeterminant = 1e-6;
+
+}  // namespace
 
 MomentumObserver::MomentumObserver(double gain_per_s) : gain_(gain_per_s) {
   if (!(std::isfinite(gain_) && gain_ > 0.0 && gain_ <= 1000.0)) {
@@ -54,7 +59,7 @@ void MomentumObserver::Update(double dt_s, const model::Matrix18& M, const model
       continue;
     }
     const model::Matrix3 J_leg = J_WF[k].block<3, 3>(0, first);
-    if (std::abs(J_leg.determinant()) < ContactForceEstimator::kMinJacobianDeterminant) continue;
+    if (std::abs(J_leg.determinant()) < kMinJacobianDeterminant) continue;
     estimate_.f_WF[k] = J_leg.transpose().inverse() * r_leg;
     base.noalias() -= J_WF[k].leftCols<6>().transpose() * estimate_.f_WF[k];
   }

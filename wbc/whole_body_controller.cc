@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 
+#include "estimation/contact_jacobians.h"
 #include "model/algorithms.h"
 
 namespace surefoot::wbc {

@@ -24,8 +24,8 @@ if(TARGET surefoot_wbc)
   # the model's with Eigen's malloc check (an assertion, hence -UNDEBUG).
   set(_wbc_rt_sources
       ${SUREFOOT_SOURCE_ROOT}/model/robot_model.cc ${SUREFOOT_SOURCE_ROOT}/model/algorithms.cc
-      ${SUREFOOT_SOURCE_ROOT}/estimation/contact_force_estimator.cc
-      ${SUREFOOT_SOURCE_ROOT}/estimation/contact_detector.cc
+      ${SUREFOOT_SOURCE_ROOT}/estimation/contact_estimator.cc
+      ${SUREFOOT_SOURCE_ROOT}/estimation/contact_jacobians.cc
       ${SUREFOOT_SOURCE_ROOT}/estimation/momentum_observer.cc
       ${SUREFOOT_SOURCE_ROOT}/estimation/base_state_estimator.cc
       ${SUREFOOT_SOURCE_ROOT}/estimation/surface_normal.cc
