@@ -15,7 +15,17 @@ if(TARGET surefoot_wbc)
   surefoot_add_benchmark(bench_qp SOURCES bench_qp.cc DEPS surefoot::wbc)
 endif()
 
+# daemon: the loop-jitter probe (period error at 250 Hz, with and without a CPU hog).
+if(TARGET surefoot_daemon)
+  surefoot_add_benchmark(bench_jitter SOURCES bench_jitter.cc DEPS surefoot::daemon)
+endif()
+
+# mpc: one real-time SQP iteration of the 67-stage crawl MPC (median, p99).
+if(TARGET surefoot_mpc_sqp)
+  surefoot_add_benchmark(bench_mpc SOURCES bench_mpc.cc DEPS surefoot::mpc_sqp)
+endif()
+
+# wbc: one WBC cycle (modes + WholeBodyController) and one Estimator cycle (median, p99).
 if(TARGET surefoot_wbc)
-  # One WBC cycle (modes + WholeBodyController) and one Estimator cycle: median and p99.
   surefoot_add_benchmark(bench_wbc SOURCES bench_wbc.cc DEPS surefoot::wbc surefoot::estimation)
 endif()
