@@ -25,6 +25,11 @@ if(TARGET surefoot_mpc_sqp)
   surefoot_add_benchmark(bench_mpc SOURCES bench_mpc.cc DEPS surefoot::mpc_sqp)
 endif()
 
+# sim: real-time factor of the plank scenario with the robot standing (QuickStep and dWorldStep).
+if(TARGET surefoot_sim)
+  surefoot_add_benchmark(bench_sim SOURCES bench_sim.cc DEPS surefoot::sim)
+endif()
+
 # wbc: one WBC cycle (modes + WholeBodyController) and one Estimator cycle (median, p99).
 if(TARGET surefoot_wbc)
   surefoot_add_benchmark(bench_wbc SOURCES bench_wbc.cc DEPS surefoot::wbc surefoot::estimation)

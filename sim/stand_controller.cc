@@ -1,11 +1,10 @@
 #include "sim/stand_controller.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-
-#include <Eigen/Dense>
 
 #include "model/algorithms.h"
 
@@ -37,12 +36,12 @@ model::Vector12 CalcStandingGravityTorques(const model::RobotModel& model, const
   }
   // Equilibrium at rest: h = S^T tau + J^T f. The base rows fix f up to internal forces.
   const Eigen::Matrix<double, 6, 12> A = J.leftCols<6>().transpose();
-  const model::Vector12 f =
-      A.transpose() * (A * A.transpose()).ldlt().solve(h.head<6>());
+  const model::Vector12 f = A.transpose() * (A * A.transpose()).ldlt().solve(h.head<6>());
   return h.tail<12>() - J.rightCols<12>().transpose() * f;
 }
 
-StandController::StandController(const model::RobotModel& model, const config::StandUpConfig& config,
+StandController::StandController(const model::RobotModel& model,
+                                 const config::StandUpConfig& config,
                                  const model::Vector12& q_nominal, double gravity_mps2)
     : config_(config), q_nominal_(q_nominal) {
   Require(std::isfinite(config_.duration_s) && config_.duration_s > 0.0, "duration_s",
@@ -60,6 +59,7 @@ void StandController::Reset(const hal::RobotState& state) {
     // A joint that does not report starts at the stance, which is where it is sent anyway.
     q_start_[j] = std::isfinite(measured) ? measured : q_nominal_[j];
   }
+  already_standing_ = (q_nominal_ - q_start_).cwiseAbs().maxCoeff() < kAlreadyStandingRad;
 }
 
 void StandController::Step(std::chrono::nanoseconds t, const hal::RobotState& /*state*/,
@@ -76,7 +76,7 @@ void StandController::Step(std::chrono::nanoseconds t, const hal::RobotState& /*
     joint.velocity = s_dot * (q_nominal_[j] - q_start_[j]);
     joint.kp = config_.kp;
     joint.kd = config_.kd;
-    joint.torque = s * tau_gravity_[j];
+    joint.torque = (already_standing_ ? 1.0 : s) * tau_gravity_[j];
   }
 }
 

@@ -1,8 +1,8 @@
 #include "sim/world.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -13,22 +13,32 @@
 namespace surefoot::sim {
 namespace {
 
-void InitOdeOnce() {
+// ODE's collision code keeps per-thread data: the first World initialises the library, and every
+// thread that builds or steps a world allocates its data once.
+void InitOdeForThisThread() {
   static std::once_flag once;
   std::call_once(once, [] {
-    if (dInitODE2(0) == 0 || dAllocateODEDataForThread(dAllocateMaskAll) == 0) {
+    if (dInitODE2(0) == 0) {
       std::fputs("surefoot::sim: dInitODE2 failed\n", stderr);
       std::abort();
     }
   });
+  thread_local bool allocated = false;
+  if (!allocated) {
+    if (dAllocateODEDataForThread(dAllocateMaskAll) == 0) {
+      std::fputs("surefoot::sim: dAllocateODEDataForThread failed\n", stderr);
+      std::abort();
+    }
+    allocated = true;
+  }
 }
 
 template <typename T>
 void Require(bool ok, const char* field, T value, const char* range) {
   if (ok) return;
   std::ostringstream message;
-  message << "sim world config: " << field << " = " << value << " is out of range (allowed " << range
-          << ")";
+  message << "sim world config: " << field << " = " << value << " is out of range (allowed "
+          << range << ")";
   throw std::invalid_argument(message.str());
 }
 
@@ -57,15 +67,16 @@ void Validate(const WorldConfig& config) {
           config.contact.friction, "0 .. 10");
   Require(config.contact.stiffness_n_per_m > 0.0 && std::isfinite(config.contact.stiffness_n_per_m),
           "contact.stiffness_n_per_m", config.contact.stiffness_n_per_m, "> 0, finite");
-  Require(config.contact.damping_n_s_per_m >= 0.0 && std::isfinite(config.contact.damping_n_s_per_m),
-          "contact.damping_n_s_per_m", config.contact.damping_n_s_per_m, ">= 0, finite");
+  Require(
+      config.contact.damping_n_s_per_m >= 0.0 && std::isfinite(config.contact.damping_n_s_per_m),
+      "contact.damping_n_s_per_m", config.contact.damping_n_s_per_m, ">= 0, finite");
   Require(config.max_contacts_per_pair >= 1 && config.max_contacts_per_pair <= 64,
           "max_contacts_per_pair", config.max_contacts_per_pair, "1 .. 64");
 }
 
 World::World(const WorldConfig& config, std::uint64_t seed) : config_(config) {
   Validate(config_);
-  InitOdeOnce();
+  InitOdeForThisThread();
   dt_ = std::chrono::duration<double>(config_.time_step).count();
   dRandSetSeed(static_cast<unsigned long>(seed));
   world_ = dWorldCreate();
@@ -92,7 +103,9 @@ World::~World() {
   dWorldDestroy(world_);
 }
 
-void World::SetSurfaceFunction(SurfaceFunction function) { surface_function_ = std::move(function); }
+void World::SetSurfaceFunction(SurfaceFunction function) {
+  surface_function_ = std::move(function);
+}
 int World::AddPreStepHook(StepHook hook) {
   pre_step_.emplace_back(next_hook_id_, std::move(hook));
   return next_hook_id_++;
@@ -156,12 +169,12 @@ void World::Collide(dGeomID o1, dGeomID o2) {
   if (b1 == nullptr && b2 == nullptr) return;
   if (b1 != nullptr && b2 != nullptr && dAreConnectedExcluding(b1, b2, dJointTypeContact)) return;
 
-  const int n = dCollide(o1, o2, config_.max_contacts_per_pair, &contact_buffer_[0].geom,
-                         sizeof(dContact));
+  const int n =
+      dCollide(o1, o2, config_.max_contacts_per_pair, &contact_buffer_[0].geom, sizeof(dContact));
   if (n <= 0) return;
   const bool robot_pair = robot1 || robot2;
   dSurfaceParameters surface = robot_pair ? robot_surface_ : terrain_surface_;
-  if (surface_function_) surface_function_(o1, o2, robot_pair, &surface);
+  if (surface_function_) surface_function_(o1, o2, robot_pair, n, &surface);
   const int tracked = robot_pair ? FindTracked(o1) : -1;
   for (int i = 0; i < n; ++i) {
     dContact& contact = contact_buffer_[static_cast<std::size_t>(i)];
@@ -179,6 +192,7 @@ void World::Collide(dGeomID o1, dGeomID o2) {
 }
 
 void World::Step() {
+  InitOdeForThisThread();
   for (const auto& entry : pre_step_) entry.second(dt_);
   for (Tracked& t : tracked_) {
     t.force.setZero();
@@ -191,7 +205,8 @@ void World::Step() {
   const int top_level = dSpaceGetNumGeoms(space_);
   for (int i = 0; i < top_level; ++i) {
     dGeomID geom = dSpaceGetGeom(space_, i);
-    if (dGeomIsSpace(geom)) dSpaceCollide(reinterpret_cast<dSpaceID>(geom), this, &World::NearCallback);
+    if (dGeomIsSpace(geom))
+      dSpaceCollide(reinterpret_cast<dSpaceID>(geom), this, &World::NearCallback);
   }
   if (config_.quick_step) {
     dWorldQuickStep(world_, dt_);
