@@ -49,7 +49,7 @@ struct BalanceSettings {
   double lift_duration_s = 0.5;      ///< > 0
   double lower_duration_s = 0.6;     ///< from the hold down to `press_depth_m` below lift-off, > 0
   double press_depth_m = 0.02;       ///< how far below the lift-off point the descent aims, >= 0
-  double reload_duration_s = 0.2;    ///< > 0
+  double reload_duration_s = 0.12;   ///< > 0
   /// Normal force the put-down foot is pressed with at the end of the reload (about its share of
   /// the weight), released as the CoM moves back, N, > 0.
   double reload_force_n = 60.0;

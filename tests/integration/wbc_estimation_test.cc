@@ -49,7 +49,7 @@ TEST(WbcEstimationTest, BaseVelocityFollowsGroundTruthWhileShiftingAndStepping) 
   double peak_speed = 0.0;
   int n = 0;
   const auto record = [&] {
-    const model::Vector3 error = rig.controller().estimate().base.v_WB - rig.truth().v_WB;
+    const model::Vector3 error = rig.controller().estimate().base.v_WB - rig.measured_truth().v_WB;
     sum_sq += error.squaredNorm();
     worst = std::max(worst, error.norm());
     peak_speed = std::max(peak_speed, rig.truth().v_WB.norm());

@@ -1,7 +1,8 @@
 #pragma once
-// The in-simulator fixture of the WBC tests: flat ground, the robot placed at the nominal stance
-// (feet touching), SimHardware active, and the WbcController in lock-step at 250 Hz over a
-// 1 kHz world. Ground truth is read for judging only; the controller never sees it.
+// The in-simulator fixture of the WBC tests: a sim::Simulation on flat ground with the shipped
+// config/sim.yaml, the robot placed at the nominal stance (feet touching), its SimHardware
+// active, and the WbcController in lock-step at 250 Hz over the 1 kHz world. Ground truth is read
+// for judging only; the controller never sees it.
 
 #include <cmath>
 #include <cstdint>
@@ -12,10 +13,7 @@
 #include "config/config_loader.h"
 #include "model/algorithms.h"
 #include "model/robot_model.h"
-#include "sim/robot_sim.h"
-#include "sim/sim_config.h"
-#include "sim/sim_hardware.h"
-#include "sim/world.h"
+#include "sim/simulation.h"
 #include "wbc/support_polygon.h"
 #include "wbc/wbc_controller.h"
 
@@ -40,29 +38,24 @@ class WbcSimRig {
  public:
   static constexpr int kStepsPerCycle = 4;  // 1 kHz world, 250 Hz controller
 
-  explicit WbcSimRig(std::uint64_t seed, const WbcControllerConfig& config = TestControllerConfig(),
-                     const sim::SimConfig& sim_config = sim::DefaultSimConfig())
-      : world_(sim_config.world, seed), robot_(Aliengo(), &world_),
-        hardware_(sim::MakeSimHardwareConfig(sim_config, Aliengo()), &world_, &robot_, seed),
+  explicit WbcSimRig(std::uint64_t seed, const WbcControllerConfig& config = TestControllerConfig())
+      : simulation_(Aliengo(), sim::LoadSimConfig(SUREFOOT_SOURCE_DIR "/config/sim.yaml"),
+                    sim::TerrainSpec{}, sim::StartPose{}, model::NominalStanceJoints(), seed),
         controller_(Aliengo(), config), data_(Aliengo()) {
-    world_.AddGroundPlane(0.0);
-    model::Isometry3 X_WB = model::Isometry3::Identity();
-    const model::Vector12 q = model::NominalStanceJoints();
-    X_WB.translation().z() = model::CalcStandingHeight(Aliengo(), q);
-    robot_.Place(X_WB, q);
-    hardware_.Init();
-    hardware_.Configure();
-    hardware_.Activate();
-    hardware_.Read(&state_);
+    hardware().Init();
+    hardware().Configure();
+    hardware().Activate();
+    hardware().Read(&state_);
     controller_.Reset(state_);
   }
 
   /// One control cycle: Read, Step, Write, then four physics steps.
   void Cycle() {
-    hardware_.Read(&state_);
+    measured_truth_ = truth();
+    hardware().Read(&state_);
     controller_.Step(state_.stamp, state_, &command_);
-    hardware_.Write(command_);
-    for (int i = 0; i < kStepsPerCycle; ++i) world_.Step();
+    hardware().Write(command_);
+    for (int i = 0; i < kStepsPerCycle; ++i) simulation_.Step();
     ++cycles_;
   }
   /// Cycles for `seconds` of simulated time; `each` (if set) after every cycle.
@@ -84,9 +77,10 @@ class WbcSimRig {
   void SetTrunkForce(const model::Vector3& f_W) {
     trunk_force_ = f_W;
     if (trunk_hook_ == 0) {
-      trunk_hook_ = world_.AddPreStepHook([this](double) {
+      trunk_hook_ = world().AddPreStepHook([this](double) {
         if (trunk_force_.squaredNorm() > 0.0) {
-          dBodyAddForce(robot_.body(0), trunk_force_.x(), trunk_force_.y(), trunk_force_.z());
+          dBodyAddForce(simulation_.robot().body(0), trunk_force_.x(), trunk_force_.y(),
+                        trunk_force_.z());
         }
       });
     }
@@ -94,7 +88,7 @@ class WbcSimRig {
 
   /// The true centre of mass, in W.
   model::Vector3 TrueCom() {
-    const sim::RobotTruth& truth = robot_.truth();
+    const sim::RobotTruth& truth = simulation_.robot().truth();
     model::Configuration config{truth.X_WB, truth.q};
     model::CalcForwardKinematics(Aliengo(), config, &data_);
     return model::CalcCenterOfMass(Aliengo(), &data_);
@@ -102,7 +96,7 @@ class WbcSimRig {
 
   /// Margin (m) of the true CoM inside the triangle of the true feet other than `lifted`.
   double TrueSupportMargin(int lifted) {
-    const sim::RobotTruth& truth = robot_.truth();
+    const sim::RobotTruth& truth = simulation_.robot().truth();
     Triangle2 triangle;
     std::size_t corner = 0;
     for (int leg = 0; leg < model::kNumLegs; ++leg) {
@@ -111,22 +105,27 @@ class WbcSimRig {
     return CalcSupportMargin(triangle, TrueCom().head<2>());
   }
 
-  double weight() const { return robot_.total_mass() * world_.config().gravity_mps2; }
-  const sim::RobotTruth& truth() const { return robot_.truth(); }
+  double weight() const {
+    return simulation_.robot().total_mass() * simulation_.world().config().gravity_mps2;
+  }
+  /// The ground truth now (after the last cycle's physics steps).
+  const sim::RobotTruth& truth() const { return simulation_.robot().truth(); }
+  /// The ground truth the last cycle's measurement sampled: what its estimate is to match.
+  const sim::RobotTruth& measured_truth() const { return measured_truth_; }
   WbcController& controller() { return controller_; }
-  sim::World& world() { return world_; }
+  sim::World& world() { return simulation_.world(); }
+  sim::SimHardware& hardware() { return simulation_.hardware(); }
   long cycles() const { return cycles_; }
 
   ~WbcSimRig() {
-    if (trunk_hook_ != 0) world_.RemoveHook(trunk_hook_);
+    if (trunk_hook_ != 0) world().RemoveHook(trunk_hook_);
   }
 
  private:
-  sim::World world_;
-  sim::RobotSim robot_;
-  sim::SimHardware hardware_;
+  sim::Simulation simulation_;
   WbcController controller_;
   model::RobotData data_;
+  sim::RobotTruth measured_truth_;
   hal::RobotState state_;
   hal::RobotCommand command_;
   model::Vector3 trunk_force_ = model::Vector3::Zero();

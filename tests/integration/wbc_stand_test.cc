@@ -43,7 +43,7 @@ TEST(WbcStandTest, ContactForceEstimatesWithinTenPercentOfWeight) {
     const estimation::EstimatedState& estimate = rig.controller().estimate();
     for (int leg = 0; leg < model::kNumLegs; ++leg) {
       const auto k = static_cast<std::size_t>(leg);
-      const double error = (estimate.f_WF[k] - rig.truth().f_WF[k]).norm();
+      const double error = (estimate.f_WF[k] - rig.measured_truth().f_WF[k]).norm();
       worst = std::max(worst, error);
       sum += error;
       ++n;

@@ -98,9 +98,10 @@ TEST(WbcFootDropTest, ContactDetectedWithinThreeSamplesOfTouchDown) {
   long detected = -1;
   for (long i = 0; i < 750 && detected < 0; ++i) {
     rig.Cycle();
-    const double fz = rig.truth().f_WF[kLeg].z();
-    if (first_touch < 0 && rig.truth().foot_contacts[kLeg] > 0) first_touch = rig.cycles();
-    if (fz > threshold) {
+    // Judged on the truth this cycle's measurement sampled.
+    const sim::RobotTruth& truth = rig.measured_truth();
+    if (first_touch < 0 && truth.foot_contacts[kLeg] > 0) first_touch = rig.cycles();
+    if (truth.f_WF[kLeg].z() > threshold) {
       if (truth_above < 0) truth_above = rig.cycles();
     } else {
       truth_above = -1;
