@@ -69,6 +69,11 @@ void Estimator::Reset(const hal::RobotState& state, bool standing) {
   estimate_.base = filter_.state();
   estimate_.surface_normal_W = surface_.normal_W();
   estimate_.valid = true;
+  // One update at the same instant completes the estimate (feet, CoM, forces) for a caller
+  // that starts from it at once.
+  std::array<bool, model::kNumLegs> stance{};
+  stance.fill(standing);
+  Update(state, stance);
 }
 
 const EstimatedState& Estimator::Update(const hal::RobotState& state,

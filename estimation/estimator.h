@@ -65,7 +65,8 @@ class Estimator {
   /// Starts from `state` with the robot standing on flat ground at z = 0: base height from the
   /// lowest foot (plus the foot radius), x = y = 0; when `standing`, the surface normal is fitted
   /// through the four feet. The detector starts with every foot out of contact (it declares
-  /// contact after its N samples). Real-time safe.
+  /// contact after its N samples). The estimate is complete (feet, CoM, forces) on return.
+  /// Real-time safe.
   void Reset(const hal::RobotState& state, bool standing);
 
   /// One cycle. `planned_stance`: which legs the controller means to stand on (for the early and

@@ -2,8 +2,9 @@
 surefoot_add_library(wbc SOURCES qp/dense_qp_solver.cc DEPS Eigen3::Eigen)
 
 # ---- WBC, balance modes, the lock-step controller (branch wbc) ----
-target_sources(surefoot_wbc PRIVATE whole_body_controller.cc balance_modes.cc support_polygon.cc)
-target_link_libraries(surefoot_wbc PUBLIC surefoot::estimation surefoot::model surefoot::config)
+target_sources(surefoot_wbc PRIVATE
+  whole_body_controller.cc balance_modes.cc support_polygon.cc wbc_rt_controller.cc)
+target_link_libraries(surefoot_wbc PUBLIC surefoot::estimation surefoot::model surefoot::config surefoot::hal)
 # The lock-step runner's controller (sim/controller.h) is its own library, so that surefoot::wbc
 # does not depend on the simulator (sim/ is configured after wbc/; CMake resolves it at generate).
 surefoot_add_library(wbc_controller SOURCES wbc_controller.cc DEPS surefoot::wbc surefoot::sim)

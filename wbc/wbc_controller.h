@@ -2,9 +2,9 @@
 /// @file
 /// The WBC-driven controller for the lock-step scenario runner (sim/controller.h): it stands up
 /// with the stand controller (sim/stand_controller.h) and, once the robot stands, hands over to
-/// estimation (estimation/estimator.h) + balance modes (balance_modes.h) + the WBC
-/// (whole_body_controller.h), writing joint torques (CommandMode::kTorque). The estimator runs
-/// from the first cycle on, so that the filter and the observer have settled at the hand-over.
+/// WbcRtController (estimation + balance modes + WBC, wbc_rt_controller.h), writing joint torques
+/// (CommandMode::kTorque). The estimator runs from the first cycle on, so that the filter and the
+/// observer have settled at the hand-over.
 /// Built as its own library (surefoot::wbc_controller) so that surefoot::wbc stays free of the
 /// simulator.
 
@@ -17,6 +17,7 @@
 #include "sim/controller.h"
 #include "sim/stand_controller.h"
 #include "wbc/balance_modes.h"
+#include "wbc/wbc_rt_controller.h"
 #include "wbc/whole_body_controller.h"
 
 namespace surefoot::wbc {
@@ -24,9 +25,7 @@ namespace surefoot::wbc {
 /// Everything the WbcController is made of: a value.
 struct WbcControllerConfig {
   config::ControllerConfig controller;  ///< stand_up, estimation and wbc sections are used
-  WbcSettings wbc;
-  BalanceSettings balance;
-  estimation::BaseStateEstimatorSettings filter;
+  WbcRtSettings rt;
   /// Time after the stand-up's interpolation ends before the WBC takes over.
   std::chrono::nanoseconds settle{std::chrono::milliseconds(250)};
 };
@@ -45,22 +44,18 @@ class WbcController final : public sim::Controller {
   std::string_view name() const override { return "wbc"; }
 
   /// Whether the WBC has taken over from the stand controller.
-  bool wbc_active() const { return wbc_active_; }
-  const estimation::EstimatedState& estimate() const { return estimator_.estimate(); }
-  const WbcOutput& wbc_output() const { return wbc_.output(); }
-  BalanceModes& modes() { return modes_; }
-  const BalanceModes& modes() const { return modes_; }
-  const WholeBodyController& wbc() const { return wbc_; }
+  bool wbc_active() const { return rt_.engaged(); }
+  const estimation::EstimatedState& estimate() const { return rt_.estimate(); }
+  const WbcOutput& wbc_output() const { return rt_.output(); }
+  BalanceModes& modes() { return rt_.modes(); }
+  const BalanceModes& modes() const { return rt_.modes(); }
+  const WholeBodyController& wbc() const { return rt_.wbc(); }
 
  private:
-  WbcControllerConfig config_;
   sim::StandController stand_;
-  estimation::Estimator estimator_;
-  WholeBodyController wbc_;
-  BalanceModes modes_;
+  WbcRtController rt_;
   std::chrono::nanoseconds start_{0};
   std::chrono::nanoseconds hand_over_{0};
-  bool wbc_active_ = false;
 };
 
 }  // namespace surefoot::wbc

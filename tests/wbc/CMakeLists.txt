@@ -33,6 +33,7 @@ if(TARGET surefoot_wbc)
       ${SUREFOOT_SOURCE_ROOT}/wbc/whole_body_controller.cc
       ${SUREFOOT_SOURCE_ROOT}/wbc/balance_modes.cc
       ${SUREFOOT_SOURCE_ROOT}/wbc/support_polygon.cc
+      ${SUREFOOT_SOURCE_ROOT}/wbc/wbc_rt_controller.cc
       ${SUREFOOT_SOURCE_ROOT}/wbc/qp/dense_qp_solver.cc)
   surefoot_add_gtest(wbc_no_alloc_test SOURCES wbc_no_alloc_test.cc ${_wbc_rt_sources}
     DEPS surefoot::config Eigen3::Eigen urdfdom::urdfdom_model LABELS wbc estimation)

@@ -16,6 +16,7 @@
 #include "estimation/estimator.h"
 #include "tests/wbc/wbc_test_util.h"
 #include "wbc/balance_modes.h"
+#include "wbc/wbc_rt_controller.h"
 #include "wbc/whole_body_controller.h"
 
 #ifndef EIGEN_RUNTIME_NO_MALLOC
@@ -105,6 +106,26 @@ TEST(WbcNoAllocationTest, EstimationModesAndWbcAllocateNothingPerCycle) {
   EXPECT_EQ(cycles, 2500);
   EXPECT_GT(qp_solved, 2000);  // the QP ran (and mostly solved) on every path above
   EXPECT_EQ(modes.mode(), WbcMode::kStand);  // the sequence went all the way round
+}
+
+TEST(WbcNoAllocationTest, RtControllerStartAndStepAllocateNothing) {
+  const config::ControllerConfig config =
+      config::LoadControllerConfig(SUREFOOT_SOURCE_DIR "/config/controller.yaml");
+  WbcRtController controller(Aliengo(), config);
+  model::Vector12 tau = model::Vector12::Zero();
+  constexpr std::chrono::nanoseconds kPeriod{4'000'000};
+  std::chrono::nanoseconds stamp{0};
+  hal::RobotCommand command;
+  int commanded = 0;
+  NoAllocationScope scope;
+  ASSERT_TRUE(controller.Start(MeasuredStanding(stamp, tau)));
+  for (int i = 0; i < 500; ++i) {
+    stamp += kPeriod;
+    if (controller.Step(MeasuredStanding(stamp, tau), &command)) ++commanded;
+    for (int j = 0; j < model::kNumJoints; ++j) tau[j] = command.joints[static_cast<std::size_t>(j)].torque;
+  }
+  EXPECT_EQ(scope.news(), 0);
+  EXPECT_EQ(commanded, 500);
 }
 
 }  // namespace
