@@ -19,7 +19,8 @@ surefoot_add_library(daemon
     sequencer.cc
     signals.cc
     stand_up_controller.cc
-  DEPS surefoot::daemon_shm surefoot::hal surefoot::config Threads::Threads PkgConfig::SYSTEMD)
+  DEPS surefoot::daemon_shm surefoot::hal surefoot::config surefoot::wbc Threads::Threads
+       PkgConfig::SYSTEMD)
 
 # surefootd: built once a hal backend exists (hal/can; sim/ for --hal sim once it lands).
 if(TARGET surefoot_hal_can)

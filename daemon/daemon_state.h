@@ -19,11 +19,13 @@ enum class ControlMode : std::uint8_t {
   kStandingUp,   ///< joint PD from the measured pose to the nominal stance
   kStanding,     ///< holding the nominal stance
   kSittingDown,  ///< joint PD from the measured pose to the sit pose, then damping
+  kBalancing,    ///< the WBC (estimation + balance modes + whole-body control), from standing
 };
 std::string_view ToString(ControlMode mode);
 
 /// What the operator (through the supervisor loop) wants of the rt loop.
-enum class Request : std::uint8_t { kNone = 0, kDamp, kStand, kSitDown };
+/// kBalance hands a standing robot (ControlMode::kStanding) to the WBC.
+enum class Request : std::uint8_t { kNone = 0, kDamp, kStand, kSitDown, kBalance };
 std::string_view ToString(Request request);
 
 /// The supervisor's latest word to the rt loop, published as a whole (latest wins). The rt loop

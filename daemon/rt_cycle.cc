@@ -40,6 +40,7 @@ std::string_view ToString(ControlMode mode) {
     case ControlMode::kStandingUp: return "standing up";
     case ControlMode::kStanding: return "standing";
     case ControlMode::kSittingDown: return "sitting down";
+    case ControlMode::kBalancing: return "balancing";
   }
   return "unknown";
 }
@@ -50,6 +51,7 @@ std::string_view ToString(Request request) {
     case Request::kDamp: return "damp";
     case Request::kStand: return "stand";
     case Request::kSitDown: return "sit down";
+    case Request::kBalance: return "balance";
   }
   return "unknown";
 }
@@ -58,6 +60,8 @@ RtCycle::RtCycle(const config::RobotConfig& robot, const config::ControllerConfi
                  const DaemonConfig& daemon)
     : safety_(robot, daemon.safety, controller.stand_up.damping_kd),
       stand_up_(controller.stand_up),
+      model_(model::RobotModel::LoadFromFile(robot.urdf)),
+      balance_(model_, controller),
       nominal_stance_(robot.nominal_stance),
       sit_pose_(daemon.sit_pose),
       stand_up_duration_(PositiveSeconds(controller.stand_up.duration_s, "stand_up.duration_s")),
@@ -68,7 +72,8 @@ RtCycle::RtCycle(const config::RobotConfig& robot, const config::ControllerConfi
 }
 
 void RtCycle::Apply(Request request, std::chrono::nanoseconds now) {
-  const bool up = state_.mode == ControlMode::kStandingUp || state_.mode == ControlMode::kStanding;
+  const bool up = state_.mode == ControlMode::kStandingUp || state_.mode == ControlMode::kStanding ||
+                  state_.mode == ControlMode::kBalancing;
   switch (request) {
     case Request::kNone:
       break;
@@ -80,8 +85,14 @@ void RtCycle::Apply(Request request, std::chrono::nanoseconds now) {
         state_.mode = ControlMode::kStandingUp;
       }
       break;
+    case Request::kBalance:
+      if (state_.mode == ControlMode::kStanding && balance_.Start(state_.measured)) {
+        state_.mode = ControlMode::kBalancing;
+      }
+      break;
     case Request::kSitDown:
       if (up) {
+        balance_.Disengage();
         state_.mode = stand_up_.Start(state_.measured, sit_pose_, sit_down_duration_, now)
                           ? ControlMode::kSittingDown
                           : ControlMode::kDamping;
@@ -119,9 +130,12 @@ const DaemonState& RtCycle::Step(std::chrono::nanoseconds now, const hal::RobotS
     state_.mode = ControlMode::kDamping;
   }
 
+  if (state_.mode != ControlMode::kBalancing) balance_.Disengage();
   if (state_.mode == ControlMode::kDamping) {
     state_.command = safety_.damping_command();
-  } else {
+  } else if (state_.mode != ControlMode::kBalancing ||
+             !balance_.Step(state_.measured, &state_.command)) {
+    // Standing up, holding, sitting down, or a WBC cycle without a usable measurement.
     stand_up_.Step(now, &state_.command);
   }
   state_.command.stamp = now;

@@ -2,10 +2,11 @@
 /// @file
 /// The controller assembly of one rt cycle, the same under the real-time scheduler and under
 /// lock-step: a pure step from the cycle's measurement to its command (safety check ->
-/// controller -> safety filter); `RunHalCycle` wires it between hal Read and hal Write. Until the
-/// WBC exists the controller is the staged stand-up (StandUpController towards the nominal
-/// stance, then hold), the controlled sit-down (towards DaemonConfig::sit_pose, then damping)
-/// and damping.
+/// controller -> safety filter); `RunHalCycle` wires it between hal Read and hal Write. The
+/// controller is the staged stand-up (StandUpController towards the nominal stance, then hold),
+/// the controlled sit-down (towards DaemonConfig::sit_pose, then damping), damping, and, on
+/// Request::kBalance from standing, the WBC (wbc::WbcRtController: estimation, balance modes,
+/// whole-body control). A cycle whose measurement the WBC cannot use holds the nominal stance.
 
 #include <chrono>
 #include <cstdint>
@@ -17,6 +18,8 @@
 #include "daemon/safety_supervisor.h"
 #include "daemon/stand_up_controller.h"
 #include "hal/hardware.h"
+#include "model/robot_model.h"
+#include "wbc/wbc_rt_controller.h"
 
 namespace surefoot::daemon {
 
@@ -25,7 +28,8 @@ class RtCycle {
  public:
   /// Throws std::invalid_argument, naming the field, the value and the allowed range, if the
   /// sit pose lies outside the joint limits, stand_up.duration_s or the sit-down duration is not
-  /// positive, or a config is otherwise invalid.
+  /// positive, or a config is otherwise invalid; std::runtime_error naming the file if the URDF
+  /// of `robot` (for the WBC's model) cannot be loaded.
   RtCycle(const config::RobotConfig& robot, const config::ControllerConfig& controller,
           const DaemonConfig& daemon);
   RtCycle(const RtCycle&) = delete;
@@ -43,12 +47,17 @@ class RtCycle {
   void RecordWrite(hal::CycleStatus status) { state_.write_status = status; }
 
   const DaemonState& state() const { return state_; }
+  /// The WBC part (its estimate, output and balance modes), for telemetry and tests.
+  const wbc::WbcRtController& balance() const { return balance_; }
+  wbc::WbcRtController& balance() { return balance_; }
 
  private:
   void Apply(Request request, std::chrono::nanoseconds now);
 
   SafetySupervisor safety_;
   StandUpController stand_up_;
+  model::RobotModel model_;  // before balance_, which refers to it
+  wbc::WbcRtController balance_;
   JointArray nominal_stance_;
   JointArray sit_pose_;
   std::chrono::nanoseconds stand_up_duration_;

@@ -11,4 +11,9 @@ if(TARGET surefoot_wbc_controller)
   surefoot_add_gtest(wbc_estimation_test SOURCES wbc_estimation_test.cc
     DEPS surefoot::wbc_controller LABELS wbc sim estimation)
 endif()
+if(TARGET surefoot_wbc_controller AND TARGET surefoot_daemon)
+  surefoot_add_gtest(wbc_daemon_test SOURCES wbc_daemon_test.cc
+    DEPS surefoot::wbc_controller surefoot::daemon LABELS wbc sim daemon)
+endif()
 # ---- end wbc ----
+surefoot_add_gtest(wbc_scratch_test SOURCES wbc_scratch_test.cc DEPS surefoot::wbc_controller LABELS scratch)
