@@ -16,4 +16,3 @@ if(TARGET surefoot_wbc_controller AND TARGET surefoot_daemon)
     DEPS surefoot::wbc_controller surefoot::daemon LABELS wbc sim daemon)
 endif()
 # ---- end wbc ----
-surefoot_add_gtest(wbc_scratch_test SOURCES wbc_scratch_test.cc DEPS surefoot::wbc_controller LABELS scratch)
