@@ -14,3 +14,11 @@ if(TARGET surefoot_estimation)
   target_compile_definitions(contact_estimator_no_alloc_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
   target_compile_options(contact_estimator_no_alloc_test PRIVATE -UNDEBUG)
 endif()
+
+# ---- momentum observer, base state filter, surface normal (branch wbc) ----
+if(TARGET surefoot_estimation)
+  surefoot_add_gtest(estimation_wbc_parts_test
+    SOURCES momentum_observer_test.cc base_state_estimator_test.cc surface_normal_test.cc
+    DEPS surefoot::estimation LABELS estimation)
+endif()
+# ---- end wbc ----

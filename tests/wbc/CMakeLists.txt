@@ -17,7 +17,8 @@ endif()
 
 # ---- WBC, balance modes, support triangle (branch wbc) ----
 if(TARGET surefoot_wbc)
-  surefoot_add_gtest(whole_body_controller_test SOURCES whole_body_controller_test.cc
+  surefoot_add_gtest(whole_body_controller_test
+    SOURCES whole_body_controller_test.cc support_polygon_test.cc balance_modes_test.cc
     DEPS surefoot::wbc LABELS wbc)
 
   # No allocation per cycle in estimation, modes and WBC: this binary compiles those sources and
