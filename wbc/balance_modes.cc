@@ -280,7 +280,6 @@ void BalanceModes::UpdateThreeLeg(const estimation::EstimatedState& state, const
     const Blend b = CalcBlend(t, settings_.lift_duration_s);
     r.p_WF[k] = p_liftoff_ + b.s * settings_.lift_height_m * model::Vector3::UnitZ();
     r.v_WF[k] = b.ds_dt * settings_.lift_height_m * model::Vector3::UnitZ();
-    r.a_WF[k] = b.d2s_dt2 * settings_.lift_height_m * model::Vector3::UnitZ();
   } else if (phase_ == LiftPhase::kHold) {
     r.p_WF[k] = p_liftoff_ + settings_.lift_height_m * model::Vector3::UnitZ();
   } else if (phase_ == LiftPhase::kLower) {
@@ -288,7 +287,6 @@ void BalanceModes::UpdateThreeLeg(const estimation::EstimatedState& state, const
     const model::Vector3 p_end = p_liftoff_ - settings_.press_depth_m * model::Vector3::UnitZ();
     r.p_WF[k] = p_lower_from_ + b.s * (p_end - p_lower_from_);
     r.v_WF[k] = b.ds_dt * (p_end - p_lower_from_);
-    r.a_WF[k] = b.d2s_dt2 * (p_end - p_lower_from_);
   }
 }
 

@@ -17,8 +17,10 @@
 ///     The friction pyramid is inscribed in the cone (mu / sqrt 2 per tangent), so its forces
 ///     are always inside the real cone.
 ///  3. Stance legs: tau_i = h_i - J_i^T f_i (h: the nonlinear effects of the floating-base
-///     robot at the estimated state, which carry the legs' own weight). Swing legs: a Cartesian
-///     impedance on the foot position and velocity, tau_i = h_i + J_i^T (Kp e_p + Kd e_v).
+///     robot at the estimated state, which carry the legs' own weight; J_i the Jacobian of the
+///     contact point, a foot radius below the foot centre, estimation/contact_jacobians.h).
+///     Swing legs: a Cartesian impedance on the foot position and velocity (gains per base
+///     axis), tau_i = h_i + J_i^T (Kp e_p + Kd e_v), J_i the foot centre's.
 ///  4. Every torque clamped to the URDF effort limit.
 
 #include <array>
@@ -74,10 +76,9 @@ struct WbcReference {
   /// as when a foot is put down or pressed); the QP's lower bound is the larger of this and
   /// min_normal_force_n, capped by the leg's upper bound.
   std::array<double, model::kNumLegs> min_normal_force_n{0.0, 0.0, 0.0, 0.0};
-  /// Swing foot position, velocity and acceleration (the last is not used yet), in W.
+  /// Swing foot position and velocity, in W.
   estimation::LegVectors p_WF = estimation::ZeroLegVectors();
   estimation::LegVectors v_WF = estimation::ZeroLegVectors();
-  estimation::LegVectors a_WF = estimation::ZeroLegVectors();
 };
 
 /// One WBC step's result: a value.
