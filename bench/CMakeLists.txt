@@ -40,3 +40,8 @@ endif()
 if(TARGET surefoot_sim_daemon)
   surefoot_add_benchmark(bench_sim SOURCES bench_sim.cc DEPS surefoot::sim_daemon)
 endif()
+
+# wbc: one WBC cycle (modes + WholeBodyController) and one Estimator cycle (median, p99).
+if(TARGET surefoot_wbc)
+  surefoot_add_benchmark(bench_wbc SOURCES bench_wbc.cc DEPS surefoot::wbc surefoot::estimation)
+endif()

@@ -22,7 +22,8 @@ surefoot_add_library(daemon
     sequencer.cc
     signals.cc
     stand_up_controller.cc
-  DEPS surefoot::daemon_shm surefoot::command_validator surefoot::hal surefoot::config surefoot::model Threads::Threads
+  DEPS surefoot::daemon_shm surefoot::command_validator surefoot::hal surefoot::config surefoot::model
+       surefoot::wbc Threads::Threads
        PkgConfig::SYSTEMD)
 
 # The DDS bridge thread (idl/ is added before daemon/); and its wiring to the rest of the daemon
