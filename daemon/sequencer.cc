@@ -15,7 +15,9 @@ OperatorMode OperatorModeOf(const DaemonState& state) {
   switch (state.mode) {
     case ControlMode::kDamping: return OperatorMode::kDamped;
     case ControlMode::kStandingUp: return OperatorMode::kStandingUp;
-    case ControlMode::kStanding: return OperatorMode::kStanding;
+    case ControlMode::kStanding:
+    case ControlMode::kBalancing:  // standing, balanced by the WBC
+      return OperatorMode::kStanding;
     case ControlMode::kSittingDown: return OperatorMode::kSittingDown;
   }
   return OperatorMode::kFault;
@@ -29,7 +31,8 @@ void Sequencer::Apply(const ValidatedCommand& command, const DaemonState& state,
       Issue(Request::kStand, intent);
       break;
     case CommandKind::kDamp:
-      if (state.mode == ControlMode::kStandingUp || state.mode == ControlMode::kStanding) {
+      if (state.mode == ControlMode::kStandingUp || state.mode == ControlMode::kStanding ||
+          state.mode == ControlMode::kBalancing) {
         Issue(Request::kSitDown, intent);
       } else if (state.mode == ControlMode::kDamping) {
         Issue(Request::kDamp, intent);

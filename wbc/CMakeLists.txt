@@ -7,5 +7,6 @@ target_sources(surefoot_wbc PRIVATE
 target_link_libraries(surefoot_wbc PUBLIC surefoot::estimation surefoot::model surefoot::config surefoot::hal)
 # The lock-step runner's controller (sim/controller.h) is its own library, so that surefoot::wbc
 # does not depend on the simulator (sim/ is configured after wbc/; CMake resolves it at generate).
-surefoot_add_library(wbc_controller SOURCES wbc_controller.cc DEPS surefoot::wbc surefoot::sim)
+surefoot_add_library(wbc_controller SOURCES wbc_controller.cc
+  DEPS surefoot::wbc surefoot::sim surefoot::daemon)
 # ---- end wbc ----

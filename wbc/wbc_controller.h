@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The WBC-driven controller for the lock-step scenario runner (sim/controller.h): it stands up
-/// with the stand controller (sim/stand_controller.h) and, once the robot stands, hands over to
+/// with the daemon's stand-up controller (daemon/stand_up_controller.h) and, once the robot stands, hands over to
 /// WbcRtController (estimation + balance modes + WBC, wbc_rt_controller.h), writing joint torques
 /// (CommandMode::kTorque). The estimator runs from the first cycle on, so that the filter and the
 /// observer have settled at the hand-over.
@@ -15,7 +15,7 @@
 #include "estimation/estimator.h"
 #include "model/robot_model.h"
 #include "sim/controller.h"
-#include "sim/stand_controller.h"
+#include "daemon/stand_up_controller.h"
 #include "wbc/balance_modes.h"
 #include "wbc/wbc_rt_controller.h"
 #include "wbc/whole_body_controller.h"
@@ -52,7 +52,10 @@ class WbcController final : public sim::Controller {
   const WholeBodyController& wbc() const { return rt_.wbc(); }
 
  private:
-  sim::StandController stand_;
+  daemon::StandUpController stand_;  // the daemon's staged stand-up, with gravity feed-forward
+  daemon::JointArray q_stance_{};
+  daemon::JointArray tau_stance_{};
+  std::chrono::nanoseconds stand_duration_{0};
   WbcRtController rt_;
   std::chrono::nanoseconds start_{0};
   std::chrono::nanoseconds hand_over_{0};

@@ -14,6 +14,7 @@
 #include "daemon/rt_cycle.h"
 #include "daemon/rt_scheduler.h"
 #include "daemon/safety_supervisor.h"
+#include "daemon/sequencer.h"
 #include "tests/daemon/fake_hardware.h"
 
 namespace surefoot::daemon::testing {
@@ -48,21 +49,10 @@ class BridgeSupervisor final : public SupervisorComponent {
   std::atomic<std::uint64_t> applied_{0};
 };
 
-inline OperatorMode ModeOf(const DaemonState& state) {
-  if (state.safety.damping) return OperatorMode::kFault;
-  switch (state.mode) {
-    case ControlMode::kDamping: return OperatorMode::kDamped;
-    case ControlMode::kStandingUp: return OperatorMode::kStandingUp;
-    case ControlMode::kStanding: return OperatorMode::kStanding;
-    case ControlMode::kSittingDown: return OperatorMode::kSittingDown;
-  }
-  return OperatorMode::kFault;
-}
-
 inline void FillSnapshot(const DaemonState& state, std::uint64_t applied, RobotSnapshot* out) {
   out->time = state.time;
   out->cycle = state.cycle;
-  out->mode = ModeOf(state);
+  out->mode = OperatorModeOf(state);
   for (std::size_t j = 0; j < out->q.size(); ++j) {
     out->q[j] = state.measured.joints[j].position;
     out->qd[j] = state.measured.joints[j].velocity;
