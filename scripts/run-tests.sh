@@ -17,7 +17,8 @@ if [ $# -eq 0 ]; then
   "$root/scripts/run-hil-tests.sh" "$build" 2>&1 | tee -a "$log" || status=$?
 fi
 # One closing line over both runs: "N passed, N failed".
-read -r passed failed < <(sed -nE 's/.*[0-9]+% tests passed.*, ([0-9]+) tests? failed.* out of ([0-9]+).*/\1 \2/p' "$log" |
+read -r passed failed < <(sed -E 's/\x1b\[[0-9;]*m//g' "$log" |
+  sed -nE 's/.*[0-9]+% tests passed, ([0-9]+) tests? failed out of ([0-9]+).*/\1 \2/p' |
   awk '{f += $1; t += $2} END {print t - f, f + 0}')
 echo "surefoot tests: ${passed} passed, ${failed} failed"
 exit $status

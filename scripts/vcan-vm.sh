@@ -153,7 +153,7 @@ if mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144,ro,cache=loose host
    && mount -t overlay overlay -o lowerdir=/mnt/host,upperdir=/mnt/rw/upper,workdir=/mnt/rw/work /newroot \
    && mount -t proc proc /newroot/proc && mount -t sysfs sys /newroot/sys \
    && mount -t devtmpfs dev /newroot/dev && mkdir -p /newroot/dev/shm \
-   && mount -t tmpfs tmpfs /newroot/dev/shm && mount -t tmpfs tmpfs /newroot/tmp \
+   && mount -t tmpfs tmpfs /newroot/dev/shm \
    && mount -t tmpfs tmpfs /newroot/run && mkdir -p "/newroot$build" \
    && mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144 buildshare "/newroot$build"; then
   ip link set lo up
