@@ -12,7 +12,10 @@
 ///   by a release fence after the odd sequence number and an acquire fence before the re-check, so
 ///   the pattern is free of data races under the C++ memory model.
 ///
-/// Both take trivially copyable T, so that a hand-off never allocates, locks or throws.
+/// Both copy trivially copyable T, so that a hand-off never allocates, locks or throws. The triple
+/// buffer also carries other T (the MPC's solution, with its trajectories in vectors) without
+/// copying through it: the writer fills its own slot in place (`back()`, then `Publish()`), which
+/// allocates nothing as long as the writer keeps the sizes it started with.
 
 #include <array>
 #include <atomic>
@@ -28,12 +31,12 @@ namespace surefoot::daemon {
 inline constexpr std::size_t kCacheLine = 64;
 
 /// The latest value of T from one writer thread to one reader thread: an identity
-/// (non-copyable, non-movable). Before the first `Write`, the reader sees `initial`.
-/// Real-time on both sides: no allocation, no lock, no retry loop.
+/// (non-copyable, non-movable). Before the first publication, the reader sees `initial` (the
+/// three slots start as copies of it, which may allocate). Real-time on both sides: no lock, no
+/// retry loop, and no allocation (for T that is not trivially copyable: as long as the writer's
+/// in-place writes allocate nothing).
 template <typename T>
 class TripleBuffer {
-  static_assert(std::is_trivially_copyable_v<T>, "TripleBuffer needs a trivially copyable T");
-
  public:
   explicit TripleBuffer(const T& initial = T{}) {
     for (Slot& slot : slots_) slot.value = initial;
@@ -41,9 +44,20 @@ class TripleBuffer {
   TripleBuffer(const TripleBuffer&) = delete;
   TripleBuffer& operator=(const TripleBuffer&) = delete;
 
-  /// Writer side: publishes `value` as the latest one.
+  /// Writer side: publishes a copy of `value` as the latest one (trivially copyable T only).
   void Write(const T& value) noexcept {
+    static_assert(std::is_trivially_copyable_v<T>,
+                  "TripleBuffer::Write copies: other types fill back() and Publish()");
     slots_[back_].value = value;
+    Publish();
+  }
+
+  /// Writer side: the writer's own slot, to fill in place before Publish. It holds an older value
+  /// (the one published two or more publications ago, or `initial`), not the latest one.
+  T& back() noexcept { return slots_[back_].value; }
+
+  /// Writer side: publishes back() as the latest value; back() becomes another slot.
+  void Publish() noexcept {
     // acq_rel: release publishes the slot just written; acquire makes the reader's last reads of
     // the slot we get back happen before our next writes into it.
     back_ = middle_.exchange(static_cast<std::uint8_t>(back_ | kFresh), std::memory_order_acq_rel) &

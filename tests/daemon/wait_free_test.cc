@@ -122,6 +122,44 @@ TEST(TripleBufferTest, FetchTakesTheNewestValueOnce) {
   EXPECT_EQ(buffer.latest().fields[63], 3u);
 }
 
+// The in-place path, for a payload that is not trivially copyable (as the MPC's solution, whose
+// trajectories live in vectors): the writer fills back() and publishes; the reader's latest() is
+// never half written and never older than the one before.
+TEST(TripleBufferTest, InPlaceWritesOfAVectorPayloadAreNeverTornUnderContention) {
+  TripleBuffer<std::vector<std::uint64_t>> buffer(std::vector<std::uint64_t>(256, 0));
+  std::uint64_t last_written = 0;
+  const auto checks = RunContended(
+      1, kContention, 20,
+      [&](std::uint64_t counter) {
+        std::vector<std::uint64_t>& slot = buffer.back();
+        for (std::uint64_t& field : slot) field = counter;
+        buffer.Publish();
+      },
+      [&](ReadCheck* check) {
+        buffer.Fetch();
+        Payload copy;
+        for (std::size_t i = 0; i < copy.fields.size(); ++i) copy.fields[i] = buffer.latest()[i * 4];
+        Check(copy, check);
+      },
+      &last_written);
+  EXPECT_EQ(checks[0].torn, 0u);
+  EXPECT_EQ(checks[0].went_back, 0u);
+  EXPECT_GE(checks[0].distinct.load(), 20u) << "the reader should have seen new values";
+  buffer.Fetch();
+  EXPECT_EQ(buffer.latest().back(), last_written);
+}
+
+TEST(TripleBufferTest, BackIsNeverTheSlotTheReaderHolds) {
+  TripleBuffer<std::vector<int>> buffer(std::vector<int>{0});
+  for (int i = 1; i <= 10; ++i) {
+    buffer.back() = std::vector<int>{i};
+    buffer.Publish();
+    ASSERT_TRUE(buffer.Fetch());
+    EXPECT_EQ(buffer.latest().front(), i);
+    EXPECT_NE(&buffer.back(), &buffer.latest());
+  }
+}
+
 TEST(SeqLockTest, ReadersNeverSeeATornOrOlderValueUnderContention) {
   SeqLock<Payload> lock;
   std::uint64_t last_written = 0;
