@@ -16,3 +16,4 @@ surefoot_add_library(mpc_sqp
     sqp/sqp_solver.cc
   DEPS surefoot::mpc_ocp)
 add_subdirectory(to)
+add_subdirectory(walk)

@@ -10,3 +10,8 @@ target_link_libraries(surefoot_wbc PUBLIC surefoot::estimation surefoot::model s
 surefoot_add_library(wbc_controller SOURCES wbc_controller.cc
   DEPS surefoot::wbc surefoot::sim surefoot::daemon)
 # ---- end wbc ----
+
+# ---- the MPC's policy as the WBC's reference (branch walk) ----
+target_sources(surefoot_wbc PRIVATE policy_reference.cc)
+target_link_libraries(surefoot_wbc PUBLIC surefoot::mpc_walk)
+# ---- end walk ----

@@ -1,0 +1,117 @@
+#include "wbc/policy_reference.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "model/algorithms.h"
+#include "mpc/ocp/swing_trajectory.h"
+
+namespace surefoot::wbc {
+namespace {
+
+// Where swing `sw` of the plan starts: its leg's foothold before the lift-off.
+mpc::Vector3 SwingStart(const mpc::Plan& plan, int sw) {
+  const mpc::SwingPhase& s = plan.schedule.swing(sw);
+  const int before = plan.schedule.FindLastTouchdown(s.leg, s.t_liftoff);
+  return before >= 0 ? plan.touchdowns[static_cast<std::size_t>(before)].p_WF
+                     : plan.p_WF_initial[static_cast<std::size_t>(s.leg)];
+}
+
+// Foothold of a stance leg at t: its last touch-down, or where it stood at the start.
+mpc::Vector3 Foothold(const mpc::Plan& plan, int leg, double t) {
+  const int last = plan.schedule.FindLastTouchdown(leg, t);
+  return last >= 0 ? plan.touchdowns[static_cast<std::size_t>(last)].p_WF
+                   : plan.p_WF_initial[static_cast<std::size_t>(leg)];
+}
+
+}  // namespace
+
+mpc::StateVector CalcCentroidalState(const mpc::CentroidalModel& model,
+                                     const estimation::EstimatedState& state) {
+  model::RobotData data(model.robot());
+  const model::Configuration config{state.base.X_WB, state.q};
+  const model::Matrix6x18& A_G = model::CalcCentroidalMomentumMatrix(model.robot(), config, &data);
+  const model::Vector6 h = A_G * state.base.v;
+  const model::Matrix3& R = state.base.X_WB.linear();
+  mpc::StateVector x = mpc::StateVector::Zero();
+  x.segment<3>(mpc::idx::kLinearMomentum) = h.head<3>() / model.mass();
+  x.segment<3>(mpc::idx::kAngularMomentum) = h.tail<3>() / model.mass();
+  x.segment<3>(mpc::idx::kBasePosition) = state.base.X_WB.translation();
+  x(mpc::idx::kBaseEuler) = std::atan2(R(1, 0), R(0, 0));
+  x(mpc::idx::kBaseEuler + 1) = std::asin(-std::clamp(R(2, 0), -1.0, 1.0));
+  x(mpc::idx::kBaseEuler + 2) = std::atan2(R(2, 1), R(2, 2));
+  x.segment<12>(mpc::idx::kJoints) = state.q;
+  return x;
+}
+
+void MakeTrackingReference(const mpc::CentroidalModel& model, const mpc::MpcSolution& solution,
+                           double t, WbcReference* out) {
+  MakeTrackingReference(model, solution, t, TrackingReferenceSettings{}, nullptr, out);
+}
+
+void MakeTrackingReference(const mpc::CentroidalModel& model, const mpc::MpcSolution& solution,
+                           double t, const TrackingReferenceSettings& settings,
+                           const estimation::EstimatedState* estimate, WbcReference* out) {
+  const mpc::Plan& plan = solution.plan;
+  const mpc::StateVector x = solution.policy.CalcState(t);
+  const mpc::InputVector u = solution.policy.CalcInput(t);
+  mpc::NodeKinematics kin;
+  model.CalcKinematics(x, u, false, &kin);
+
+  WbcReference& r = *out;
+  r = WbcReference{};
+  r.p_WB = x.segment<3>(mpc::idx::kBasePosition);
+  r.R_WB = kin.R_WB;
+  r.v_WB = kin.p_dot;
+  r.w_WB = kin.w_WB;
+
+  const mpc::ContactFlags contact = plan.schedule.ContactsAt(t);
+  mpc::Vector3 f_sum = mpc::Vector3::Zero();
+  for (int leg = 0; leg < model::kNumLegs; ++leg) {
+    const auto l = static_cast<std::size_t>(leg);
+    r.stance[l] = contact[l];
+    if (contact[l]) {
+      r.f_WF[l] = u.segment<3>(mpc::idx::Force(leg));
+      f_sum += r.f_WF[l];
+      r.p_WF[l] = Foothold(plan, leg, t);
+      continue;
+    }
+    const int sw = plan.schedule.FindSwing(leg, t);
+    const mpc::SwingPhase& phase = plan.schedule.swing(sw);
+    if (settings.swing_from_plan) {
+      mpc::CalcSwingReference(SwingStart(plan, sw), plan.touchdowns[static_cast<std::size_t>(sw)].p_WF,
+                              phase.t_liftoff, phase.t_touchdown, plan.swing_shape, t, &r.p_WF[l],
+                              &r.v_WF[l]);
+    } else {
+      r.p_WF[l] = kin.p_WF[l];
+      r.v_WF[l] = kin.v_WF[l];
+    }
+    if (estimate != nullptr && estimate->in_contact[l]) {
+      const double progress = (t - phase.t_liftoff) / (phase.t_touchdown - phase.t_liftoff);
+      if (progress >= 1.0 - settings.early_contact_window) {
+        r.stance[l] = true;  // an early touch-down: the QP loads the foot from now on
+        r.f_WF[l].setZero();
+        r.v_WF[l].setZero();
+      }
+    }
+  }
+  // Feed-forward of the centroidal model: CoM acceleration and the angular momentum's rate
+  // (the rotation of the inertia neglected).
+  r.a_WB = f_sum / model.mass() + model.gravity();
+  const mpc::StateVector dx = model.CalcFlowMap(u, kin);
+  r.dw_WB = kin.M * dx.segment<3>(mpc::idx::kAngularMomentum);
+
+  // Unload a leg before its scheduled lift-off.
+  if (settings.unload_duration_s > 0.0) {
+    for (int i = 0; i < plan.schedule.num_swings(); ++i) {
+      const mpc::SwingPhase& s = plan.schedule.swing(i);
+      const double lead = s.t_liftoff - t;
+      if (lead > 0.0 && lead < settings.unload_duration_s) {
+        const auto l = static_cast<std::size_t>(s.leg);
+        r.max_normal_force_n[l] = settings.unload_cap_n * lead / settings.unload_duration_s;
+      }
+    }
+  }
+}
+
+}  // namespace surefoot::wbc
