@@ -284,6 +284,16 @@ Verdict CommandValidator::Validate(const CommandRequest& command, const RobotCon
                   "walking is not available in this build: no locomotion controller (" +
                       std::string(ToString(kind)) + " refused)");
   }
+  if (!limits_.probing && kind == CommandKind::kWalk && validated.walk.probe) {
+    return Refuse(RefusalReason::kUnavailable,
+                  "walk.probe = true is not available in this daemon: no probing state machine "
+                  "(walk without probing, the MPC-only baseline, is)");
+  }
+  if (!limits_.probing && kind == CommandKind::kReturnSafe) {
+    return Refuse(RefusalReason::kUnavailable,
+                  "return-safe is not available in this daemon: no probing state machine, so no "
+                  "remembered safe footholds");
+  }
 
   // 7. Mode.
   if (robot.mode == OperatorMode::kFault && kind != CommandKind::kEStop &&

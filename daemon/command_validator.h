@@ -14,7 +14,8 @@
 ///  4. every number of a walk is finite;
 ///  5. ranges (direction, speed, yaw rate, target distance);
 ///  6. what the daemon can do: without a locomotion controller (limits.locomotion false) walk
-///     and return-safe are refused as kUnavailable;
+///     and return-safe are refused as kUnavailable; without the probing state machine
+///     (limits.probing false) a probing walk and return-safe are;
 ///  7. the mode state machine: a fault latched allows only e-stop and reset; otherwise
 ///     IsAllowed(kind, mode).
 /// The enums mirror surefoot.idl's (same values), so the bridge converts by value.
@@ -119,6 +120,9 @@ struct CommandLimits {
   /// Whether the daemon has a locomotion controller to walk with (false: walk and return-safe
   /// are refused as kUnavailable, after their numbers are checked).
   bool locomotion = true;
+  /// Whether the probing state machine runs (false: a walk with probe = true and return-safe,
+  /// which walks back over the footholds probing found safe, are refused as kUnavailable).
+  bool probing = true;
 };
 
 /// Throws std::invalid_argument naming the field ("dds.limits.max_age"), the value and the

@@ -54,7 +54,10 @@ Daemon::Daemon(hal::Hardware& hardware, const config::RobotConfig& robot,
       config_(config),
       periods_(PeriodsOf(controller.loops, config)),
       cycle_(robot, controller, config, feed_forward),
-      sequencer_(config.stand_on_start, commands) {}
+      locomotion_(cycle_.model(), robot, controller),
+      sequencer_(config.stand_on_start, commands) {
+  cycle_.AttachLocomotion(&locomotion_);
+}
 
 Daemon::~Daemon() { Shutdown(); }
 
@@ -70,7 +73,7 @@ void Daemon::Start() {
   if (!config_.state_segment.empty()) segment_.emplace(config_.state_segment);
   require(hardware_.Activate(), "activate");
   try {
-    scheduler_.emplace(hardware_, cycle_, config_, periods_, nullptr, &sequencer_,
+    scheduler_.emplace(hardware_, cycle_, config_, periods_, &locomotion_, &sequencer_,
                        segment_ ? &*segment_ : nullptr);
     scheduler_->Start();
     if (!WaitFor([this] { return scheduler_->cycles() > 0; }, std::chrono::seconds(2))) {

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// surefootd's life around one hal::Hardware: hardware lifecycle, memory locking, the state
-/// segment, the real-time scheduler with the Sequencer on the supervisor thread, the notify
+/// segment, the real-time scheduler with Locomotion (the crawl MPC) on the mpc thread and the
+/// Sequencer on the supervisor thread, the notify
 /// protocol and its watchdog, and the controlled shutdown on SIGTERM/SIGINT.
 
 #include <optional>
@@ -10,6 +11,7 @@
 #include "config/controller_config.h"
 #include "config/robot_config.h"
 #include "daemon/daemon_config.h"
+#include "daemon/locomotion.h"
 #include "daemon/notify.h"
 #include "daemon/rt_cycle.h"
 #include "daemon/rt_scheduler.h"
@@ -56,6 +58,7 @@ class Daemon {
 
   /// Precondition: Start succeeded.
   RtScheduler& scheduler() { return *scheduler_; }
+  const Locomotion& locomotion() const { return locomotion_; }
   /// Any thread: ValidatedCommand::id of the last operator command the supervisor applied.
   std::uint64_t applied_command_id() const noexcept { return sequencer_.applied_command_id(); }
 
@@ -66,6 +69,7 @@ class Daemon {
   DaemonConfig config_;
   SchedulerPeriods periods_;
   RtCycle cycle_;
+  Locomotion locomotion_;  // the mpc thread's part
   Sequencer sequencer_;
   std::optional<ShmStateWriter> segment_;
   std::optional<RtScheduler> scheduler_;

@@ -25,6 +25,15 @@ void ValidateDaemonConfig(const DaemonConfig& config) {
     message << "daemon.sit_down_duration = "
             << std::chrono::duration<double>(config.sit_down_duration).count()
             << " s is out of range: > 0 s";
+  } else if (config.mpc_max_age <= std::chrono::nanoseconds::zero() ||
+             config.mpc_max_age > std::chrono::seconds(2)) {
+    message << "daemon.mpc_max_age = " << std::chrono::duration<double>(config.mpc_max_age).count()
+            << " s is out of range: (0, 2] s";
+  } else if (config.mpc_first_solution_timeout <= std::chrono::nanoseconds::zero() ||
+             config.mpc_first_solution_timeout > std::chrono::seconds(10)) {
+    message << "daemon.mpc_first_solution_timeout = "
+            << std::chrono::duration<double>(config.mpc_first_solution_timeout).count()
+            << " s is out of range: (0, 10] s";
   }
   if (!message.str().empty()) throw std::invalid_argument(message.str());
 }

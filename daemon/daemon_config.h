@@ -33,6 +33,10 @@ struct DaemonConfig {
   JointArray sit_pose{0.0, 1.2, -2.6, 0.0, 1.2, -2.6, 0.0, 1.2, -2.6, 0.0, 1.2, -2.6};
   std::chrono::nanoseconds sit_down_duration = std::chrono::seconds(2);  ///< > 0
   std::string state_segment = "/surefoot-state";  ///< POSIX shm name; "" = no segment
+  /// Walking: the oldest MPC solution the WBC still tracks, (0, 2 s]; and how long the first
+  /// solution of a walk may take, (0, 10 s]. Past either, the WBC stands (RtCycle).
+  std::chrono::nanoseconds mpc_max_age = std::chrono::milliseconds(200);
+  std::chrono::nanoseconds mpc_first_solution_timeout = std::chrono::seconds(1);
 };
 
 /// Throws std::invalid_argument naming the field ("daemon.supervisor_rate_hz"), the value and the

@@ -3,6 +3,7 @@
 /// What the rt loop publishes each cycle (to the other threads and to the shared-memory state
 /// segment) and what the supervisor loop asks of it. Both are trivially copyable values.
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <string_view>
@@ -20,12 +21,15 @@ enum class ControlMode : std::uint8_t {
   kStanding,     ///< holding the nominal stance
   kSittingDown,  ///< joint PD from the measured pose to the sit pose, then damping
   kBalancing,    ///< the WBC (estimation + balance modes + whole-body control), from standing
+  kWalking,      ///< the WBC tracking the MPC's crawl (the mpc loop's policy); see WalkState
 };
 std::string_view ToString(ControlMode mode);
 
 /// What the operator (through the supervisor loop) wants of the rt loop.
-/// kBalance hands a standing robot (ControlMode::kStanding) to the WBC.
-enum class Request : std::uint8_t { kNone = 0, kDamp, kStand, kSitDown, kBalance };
+/// kBalance hands a standing robot (ControlMode::kStanding) to the WBC. kWalk starts (or turns)
+/// a crawl in OperatorIntent::walk_direction_B from standing, balancing or walking. kStand while
+/// walking is "stop": the stride's swing in progress ends, then the WBC stands.
+enum class Request : std::uint8_t { kNone = 0, kDamp, kStand, kSitDown, kBalance, kWalk };
 std::string_view ToString(Request request);
 
 /// The supervisor's latest word to the rt loop, published as a whole (latest wins). The rt loop
@@ -35,6 +39,35 @@ struct OperatorIntent {
   std::uint64_t sequence = 0;
   Request request = Request::kNone;
   std::uint64_t resets = 0;
+  /// For kWalk: the direction of motion in the base heading frame (x forward, y left), unit.
+  std::array<double, 2> walk_direction_B{1.0, 0.0};
+};
+
+/// The rt loop's estimate of the robot, as plain numbers (the estimator's, estimation/
+/// estimator.h, while the WBC runs; `valid` false otherwise). W is the odometry frame.
+struct EstimateSnapshot {
+  bool valid = false;
+  std::array<double, 3> p_WB{};             ///< base position, m
+  std::array<double, 4> quaternion_WB{1.0, 0.0, 0.0, 0.0};  ///< (w, x, y, z)
+  std::array<double, 3> v_WB{};             ///< base velocity in W, m/s
+  std::array<double, 3> w_WB{};             ///< base angular velocity in W, rad/s
+  std::array<double, 3> p_WCm{};            ///< centre of mass, m
+  std::array<std::array<double, 3>, 4> p_WF{};  ///< feet, m
+  std::array<std::array<double, 3>, 4> f_WF{};  ///< estimated contact forces on the robot, N
+  std::array<bool, 4> in_contact{};
+  std::array<double, 3> external_force_W{};     ///< momentum observer, N
+  std::array<double, 3> external_torque_W{};    ///< N m
+};
+
+/// The crawl as the rt loop and the mpc loop share it. The rt loop sets the request fields; the
+/// mpc loop reads them from the published DaemonState, and the rt loop reports which solution
+/// it tracks.
+struct WalkState {
+  std::uint64_t request = 0;    ///< kWalk requests taken (a change: walk in `direction_B`)
+  std::array<double, 2> direction_B{1.0, 0.0};
+  bool stopping = false;        ///< stop asked: end the swing in progress, then stand
+  std::uint64_t tracked_solution = 0;  ///< MpcSolution::sequence the WBC tracks (0: none)
+  std::uint64_t fallbacks = 0;  ///< walks ended because the MPC's solution was unusable or late
 };
 
 /// The full state of one rt cycle.
@@ -49,6 +82,8 @@ struct DaemonState {
   std::uint64_t applied_intent = 0;     ///< `sequence` of the last OperatorIntent taken
   SafetyStatus safety;
   LoopTiming timing;                    ///< the rt loop's timing (zero under lock-step)
+  EstimateSnapshot estimate;
+  WalkState walk;
 };
 
 }  // namespace surefoot::daemon

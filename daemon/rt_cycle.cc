@@ -5,8 +5,40 @@
 #include <stdexcept>
 #include <string>
 
+#include "wbc/policy_reference.h"
+
 namespace surefoot::daemon {
 namespace {
+
+double Seconds(std::chrono::nanoseconds t) { return std::chrono::duration<double>(t).count(); }
+
+void Copy(const model::Vector3& v, std::array<double, 3>* out) { *out = {v.x(), v.y(), v.z()}; }
+
+// The estimate as plain numbers, for the other threads and the state segment.
+void Snapshot(const estimation::EstimatedState& estimate, EstimateSnapshot* out) {
+  out->valid = estimate.valid;
+  Copy(estimate.base.X_WB.translation(), &out->p_WB);
+  const Eigen::Quaterniond q(estimate.base.X_WB.linear());
+  out->quaternion_WB = {q.w(), q.x(), q.y(), q.z()};
+  Copy(estimate.base.v_WB, &out->v_WB);
+  Copy(estimate.base.w_WB, &out->w_WB);
+  Copy(estimate.p_WCm, &out->p_WCm);
+  for (std::size_t leg = 0; leg < out->p_WF.size(); ++leg) {
+    Copy(estimate.p_WF[leg], &out->p_WF[leg]);
+    Copy(estimate.f_WF[leg], &out->f_WF[leg]);
+    out->in_contact[leg] = estimate.in_contact[leg];
+  }
+  Copy(estimate.external.wrench_W.head<3>(), &out->external_force_W);
+  Copy(estimate.external.wrench_W.tail<3>(), &out->external_torque_W);
+}
+
+// Whether any swing of `plan` is still to end after time t (s).
+bool HasSwingAfter(const mpc::Plan& plan, double t) {
+  for (int i = 0; i < plan.schedule.num_swings(); ++i) {
+    if (plan.schedule.swing(i).t_touchdown > t) return true;
+  }
+  return false;
+}
 
 // Throws if `pose` (named `field`) leaves the joint limits of `robot`.
 void RequireInsideLimits(const config::RobotConfig& robot, const JointArray& pose,
@@ -41,6 +73,7 @@ std::string_view ToString(ControlMode mode) {
     case ControlMode::kStanding: return "standing";
     case ControlMode::kSittingDown: return "sitting down";
     case ControlMode::kBalancing: return "balancing";
+    case ControlMode::kWalking: return "walking";
   }
   return "unknown";
 }
@@ -52,6 +85,7 @@ std::string_view ToString(Request request) {
     case Request::kStand: return "stand";
     case Request::kSitDown: return "sit down";
     case Request::kBalance: return "balance";
+    case Request::kWalk: return "walk";
   }
   return "unknown";
 }
@@ -66,25 +100,30 @@ RtCycle::RtCycle(const config::RobotConfig& robot, const config::ControllerConfi
       sit_pose_(daemon.sit_pose),
       feed_forward_(feed_forward),
       stand_up_duration_(PositiveSeconds(controller.stand_up.duration_s, "stand_up.duration_s")),
-      sit_down_duration_(daemon.sit_down_duration) {
+      sit_down_duration_(daemon.sit_down_duration),
+      mpc_max_age_(daemon.mpc_max_age),
+      mpc_first_solution_timeout_(daemon.mpc_first_solution_timeout) {
   ValidateDaemonConfig(daemon);
   // The nominal stance is checked by LoadRobotConfig; the sit pose is the daemon's own.
   RequireInsideLimits(robot, sit_pose_, "daemon.sit_pose");
 }
 
-void RtCycle::Apply(Request request, std::chrono::nanoseconds now) {
+void RtCycle::Apply(const OperatorIntent& intent, std::chrono::nanoseconds now) {
   const bool up = state_.mode == ControlMode::kStandingUp || state_.mode == ControlMode::kStanding ||
-                  state_.mode == ControlMode::kBalancing;
-  switch (request) {
+                  state_.mode == ControlMode::kBalancing || state_.mode == ControlMode::kWalking;
+  switch (intent.request) {
     case Request::kNone:
       break;
     case Request::kDamp:
+      EndWalk(false);
       state_.mode = ControlMode::kDamping;
       break;
     case Request::kStand:
-      // From damping: no torque is commanded yet, so the feed-forward ramps in from zero.
-      if (!up && stand_up_.Start(state_.measured, nominal_stance_, stand_up_duration_, now,
-                                 JointArray{}, feed_forward_.stance)) {
+      if (state_.mode == ControlMode::kWalking) {
+        state_.walk.stopping = true;  // the plan ends the swing in progress, then UpdateWalk stands
+      } else if (!up && stand_up_.Start(state_.measured, nominal_stance_, stand_up_duration_, now,
+                                        JointArray{}, feed_forward_.stance)) {
+        // From damping: no torque is commanded yet, so the feed-forward ramps in from zero.
         state_.mode = ControlMode::kStandingUp;
       }
       break;
@@ -93,8 +132,12 @@ void RtCycle::Apply(Request request, std::chrono::nanoseconds now) {
         state_.mode = ControlMode::kBalancing;
       }
       break;
+    case Request::kWalk:
+      StartWalk(intent, now);
+      break;
     case Request::kSitDown:
       if (up) {
+        EndWalk(false);
         balance_.Disengage();
         state_.mode = stand_up_.Start(state_.measured, sit_pose_, sit_down_duration_, now,
                                       feed_forward_.stance, feed_forward_.sit)
@@ -103,6 +146,64 @@ void RtCycle::Apply(Request request, std::chrono::nanoseconds now) {
       }
       break;
   }
+}
+
+void RtCycle::StartWalk(const OperatorIntent& intent, std::chrono::nanoseconds now) {
+  if (locomotion_ == nullptr) return;
+  if (state_.mode == ControlMode::kStanding) {
+    if (!balance_.Start(state_.measured)) return;
+    state_.mode = ControlMode::kBalancing;
+  }
+  if (state_.mode == ControlMode::kBalancing) {
+    // A new walk: only solutions made from now on are its own.
+    walk_floor_ = newest_solution_;
+    walk_started_ = now;
+    state_.walk.tracked_solution = 0;
+    state_.mode = ControlMode::kWalking;
+  } else if (state_.mode != ControlMode::kWalking) {
+    return;
+  }
+  ++state_.walk.request;
+  state_.walk.direction_B = intent.walk_direction_B;
+  state_.walk.stopping = false;
+}
+
+void RtCycle::EndWalk(bool fallback) {
+  if (state_.mode != ControlMode::kWalking) return;
+  if (fallback) ++state_.walk.fallbacks;
+  state_.walk.stopping = false;
+  state_.walk.tracked_solution = 0;
+  balance_.modes().RequestStand();
+  state_.mode = ControlMode::kBalancing;
+}
+
+void RtCycle::UpdateWalk(std::chrono::nanoseconds now) {
+  const mpc::MpcSolution* solution = locomotion_->FetchSolution();
+  if (solution != nullptr && solution->sequence > newest_solution_) {
+    newest_solution_ = solution->sequence;
+  }
+  if (solution == nullptr || solution->sequence <= walk_floor_) {
+    // Waiting for the walk's first solution: the WBC keeps standing meanwhile.
+    if (now - walk_started_ > mpc_first_solution_timeout_) EndWalk(true);
+    return;
+  }
+  const double t = Seconds(now);
+  const bool late = now - std::chrono::duration_cast<std::chrono::nanoseconds>(
+                              std::chrono::duration<double>(solution->t_solved)) >
+                    mpc_max_age_;
+  if (!mpc::IsUsable(solution->status) || late) {
+    EndWalk(true);
+    return;
+  }
+  if (state_.walk.stopping && !HasSwingAfter(solution->plan, t)) {
+    EndWalk(false);  // stopped: the plan has no swing left
+    return;
+  }
+  wbc::MakeTrackingReference(locomotion_->centroidal_model(), *solution, t, &track_reference_);
+  wbc::BalanceModes& modes = balance_.modes();
+  modes.SetTrackingReference(track_reference_);
+  if (modes.mode() != wbc::WbcMode::kTrack) modes.RequestTrack();
+  state_.walk.tracked_solution = solution->sequence;
 }
 
 const DaemonState& RtCycle::Step(std::chrono::nanoseconds now, const hal::RobotState& measured,
@@ -124,9 +225,10 @@ const DaemonState& RtCycle::Step(std::chrono::nanoseconds now, const hal::RobotS
   const bool new_request = intent.sequence != state_.applied_intent;
   state_.applied_intent = intent.sequence;
   if (safety.damping) {
+    EndWalk(false);
     state_.mode = ControlMode::kDamping;  // requests made during a fault are dropped
   } else if (new_request) {
-    Apply(intent.request, now);
+    Apply(intent, now);
   }
   if (state_.mode == ControlMode::kStandingUp && stand_up_.Done(now)) {
     state_.mode = ControlMode::kStanding;
@@ -134,17 +236,26 @@ const DaemonState& RtCycle::Step(std::chrono::nanoseconds now, const hal::RobotS
     state_.mode = ControlMode::kDamping;
   }
 
-  if (state_.mode != ControlMode::kBalancing) balance_.Disengage();
+  if (state_.mode == ControlMode::kWalking) UpdateWalk(now);
+  const bool wbc = state_.mode == ControlMode::kBalancing || state_.mode == ControlMode::kWalking;
+  if (!wbc) balance_.Disengage();
   if (state_.mode == ControlMode::kDamping) {
     state_.command = safety_.damping_command();
-  } else if (state_.mode != ControlMode::kBalancing ||
-             !balance_.Step(state_.measured, &state_.command)) {
+  } else if (!wbc || !balance_.Step(state_.measured, &state_.command)) {
     // Standing up, holding, sitting down, or a WBC cycle without a usable measurement.
     stand_up_.Step(now, &state_.command);
   }
+  if (wbc) {
+    Snapshot(balance_.estimate(), &state_.estimate);
+  } else {
+    state_.estimate.valid = false;
+  }
   state_.command.stamp = now;
   state_.safety = safety_.Filter(&state_.command);
-  if (state_.safety.damping) state_.mode = ControlMode::kDamping;  // a bad command latched
+  if (state_.safety.damping) {  // a bad command latched
+    EndWalk(false);
+    state_.mode = ControlMode::kDamping;
+  }
   return state_;
 }
 

@@ -6,7 +6,15 @@
 /// controller is the staged stand-up (StandUpController towards the nominal stance, then hold),
 /// the controlled sit-down (towards DaemonConfig::sit_pose, then damping), damping, and, on
 /// Request::kBalance from standing, the WBC (wbc::WbcRtController: estimation, balance modes,
-/// whole-body control). A cycle whose measurement the WBC cannot use holds the nominal stance.
+/// whole-body control), and, on Request::kWalk with a Locomotion attached, the WBC tracking the
+/// mpc loop's latest solution (wbc::MakeTrackingReference). A cycle whose measurement the WBC
+/// cannot use holds the nominal stance.
+///
+/// Walking falls back to the WBC's stand (ControlMode::kBalancing, WalkState::fallbacks counted)
+/// when the mpc loop's solution is unusable (mpc::IsUsable false), older than
+/// DaemonConfig::mpc_max_age, or when no solution of the walk arrives within
+/// DaemonConfig::mpc_first_solution_timeout. A stop (Request::kStand while walking) ends once the
+/// plan has no swing left.
 
 #include <chrono>
 #include <cstdint>
@@ -15,6 +23,7 @@
 #include "config/robot_config.h"
 #include "daemon/daemon_config.h"
 #include "daemon/daemon_state.h"
+#include "daemon/locomotion.h"
 #include "daemon/safety_supervisor.h"
 #include "daemon/stand_up_controller.h"
 #include "hal/hardware.h"
@@ -48,13 +57,22 @@ class RtCycle {
   /// Real-time: hal Write's result for this cycle's command (judged by the next cycle).
   void RecordWrite(hal::CycleStatus status) { state_.write_status = status; }
 
+  /// The mpc loop's part whose solutions kWalk tracks (null: walk requests are ignored). It must
+  /// outlive the cycle. Call before the first Step.
+  void AttachLocomotion(Locomotion* locomotion) { locomotion_ = locomotion; }
+  /// The model the WBC runs on (for building a Locomotion on the same one).
+  const model::RobotModel& model() const { return model_; }
+
   const DaemonState& state() const { return state_; }
   /// The WBC part (its estimate, output and balance modes), for telemetry and tests.
   const wbc::WbcRtController& balance() const { return balance_; }
   wbc::WbcRtController& balance() { return balance_; }
 
  private:
-  void Apply(Request request, std::chrono::nanoseconds now);
+  void Apply(const OperatorIntent& intent, std::chrono::nanoseconds now);
+  void StartWalk(const OperatorIntent& intent, std::chrono::nanoseconds now);
+  void UpdateWalk(std::chrono::nanoseconds now);
+  void EndWalk(bool fallback);
 
   SafetySupervisor safety_;
   StandUpController stand_up_;
@@ -67,6 +85,13 @@ class RtCycle {
   std::chrono::nanoseconds sit_down_duration_;
   std::uint64_t seen_estops_ = 0;
   std::uint64_t seen_resets_ = 0;
+  Locomotion* locomotion_ = nullptr;
+  std::chrono::nanoseconds mpc_max_age_;
+  std::chrono::nanoseconds mpc_first_solution_timeout_;
+  std::uint64_t newest_solution_ = 0;  // sequence of the newest solution fetched
+  std::uint64_t walk_floor_ = 0;       // solutions up to this one predate the walk
+  std::chrono::nanoseconds walk_started_{0};
+  wbc::WbcReference track_reference_;
   DaemonState state_;
 };
 

@@ -13,6 +13,8 @@ void Issue(Request request, OperatorIntent* intent) {
 OperatorMode OperatorModeOf(const DaemonState& state) {
   if (state.safety.damping) return OperatorMode::kFault;
   switch (state.mode) {
+    case ControlMode::kWalking:
+      return state.walk.stopping ? OperatorMode::kStopping : OperatorMode::kWalking;
     case ControlMode::kDamping: return OperatorMode::kDamped;
     case ControlMode::kStandingUp: return OperatorMode::kStandingUp;
     case ControlMode::kStanding:
@@ -30,9 +32,13 @@ void Sequencer::Apply(const ValidatedCommand& command, const DaemonState& state,
     case CommandKind::kStop:
       Issue(Request::kStand, intent);
       break;
+    case CommandKind::kWalk:
+      intent->walk_direction_B = command.walk.direction_B;
+      Issue(Request::kWalk, intent);
+      break;
     case CommandKind::kDamp:
       if (state.mode == ControlMode::kStandingUp || state.mode == ControlMode::kStanding ||
-          state.mode == ControlMode::kBalancing) {
+          state.mode == ControlMode::kBalancing || state.mode == ControlMode::kWalking) {
         Issue(Request::kSitDown, intent);
       } else if (state.mode == ControlMode::kDamping) {
         Issue(Request::kDamp, intent);
@@ -42,7 +48,6 @@ void Sequencer::Apply(const ValidatedCommand& command, const DaemonState& state,
       ++intent->resets;
       break;
     case CommandKind::kEStop:
-    case CommandKind::kWalk:
     case CommandKind::kReturnSafe:
       break;
   }

@@ -28,9 +28,10 @@ class Sequencer final : public SupervisorComponent {
       : stand_on_start_(stand_on_start), commands_(commands) {}
 
   /// A command maps to the rt loop's requests: stand -> kStand; damp -> kSitDown when up
-  /// (nothing while already sitting down, kDamp otherwise); stop -> kStand (stand still; a
-  /// no-op while standing); reset -> one more reset; e-stop -> nothing more; walk and
-  /// return-safe change nothing (without a locomotion controller the validator refuses them).
+  /// (nothing while already sitting down, kDamp otherwise); stop -> kStand (stand still; while
+  /// walking: end the swing, then stand; a no-op while standing); walk -> kWalk in the command's
+  /// direction; reset -> one more reset; e-stop -> nothing more; return-safe changes nothing
+  /// (without the probing state machine's safe footholds the validator refuses it).
   /// Commands after RequestShutdown are not applied.
   void Step(const DaemonState& state, OperatorIntent* intent) override;
 

@@ -23,7 +23,7 @@ namespace surefoot::daemon {
 
 inline constexpr std::uint64_t kShmMagic = 0x544f4f4645525553;  // "SUREFOOT" read little-endian
 /// Bump when the meaning of a field changes without its layout changing.
-inline constexpr std::uint32_t kShmVersion = 1;
+inline constexpr std::uint32_t kShmVersion = 2;  // 2: estimate and walk state
 
 /// A hash of the offsets and sizes of DaemonState's fields (and of theirs): two builds whose
 /// layouts differ have different hashes.

@@ -93,7 +93,8 @@ int Main(int argc, char** argv) {
   BridgeConfig bridge_config;
   bridge_config.robot = options.robot;
   bridge_config.telemetry_rate_hz = options.telemetry_rate_hz;
-  bridge_config.limits.locomotion = false;  // no locomotion controller yet: walks are refused
+  bridge_config.limits.locomotion = true;  // the crawl MPC (Locomotion) on the mpc thread
+  bridge_config.limits.probing = false;    // no probing state machine yet: walk --no-probe only
   // Before the hardware is activated: a DDS or security misconfiguration stops us here.
   DdsBridge bridge(bridge_config, DaemonBridgeHooks(daemon, &commands));
   daemon.Start();

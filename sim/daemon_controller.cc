@@ -13,14 +13,24 @@ DaemonController::DaemonController(const model::RobotModel& model,
                     daemon::CalcStandingGravityTorques(model, daemon.sit_pose, gravity_mps2)},
       periods_(daemon::PeriodsOf(controller.loops, daemon)) {
   cycle_.emplace(robot_, controller_, daemon_, feed_forward_);  // validates now
+  locomotion_.emplace(cycle_->model(), robot_, controller_);
 }
 
 void DaemonController::Reset(const hal::RobotState& /*state*/) {
   scheduler_.reset();
   cycle_.emplace(robot_, controller_, daemon_, feed_forward_);
-  sequencer_.emplace(daemon_.stand_on_start);
-  // A fixed planning latency keeps runs repeatable bit for bit.
-  scheduler_.emplace(*cycle_, periods_, nullptr, &*sequencer_, std::chrono::nanoseconds(0));
+  locomotion_.emplace(cycle_->model(), robot_, controller_);
+  cycle_->AttachLocomotion(&*locomotion_);
+  sequencer_.emplace(daemon_.stand_on_start, &commands_);
+  // A fixed planning latency keeps runs repeatable bit for bit: one mpc period, the most a solve
+  // may take on the robot for 100 Hz to hold.
+  scheduler_.emplace(*cycle_, periods_, &*locomotion_, &*sequencer_, periods_.mpc);
+}
+
+void DaemonController::Command(const daemon::ValidatedCommand& command) {
+  daemon::ValidatedCommand numbered = command;
+  numbered.id = ++commands_sent_;
+  commands_.Write(numbered);
 }
 
 void DaemonController::Step(std::chrono::nanoseconds t, const hal::RobotState& state,

@@ -3,8 +3,9 @@
 /// The daemon's controller assembly as a lock-step sim::Controller (library surefoot::sim_daemon,
 /// which bridges sim/ and daemon/; the sim library itself knows no daemon): RtCycle (safety
 /// supervisor, staged stand-up with gravity feed-forward, sit-down, damping) with the daemon's
-/// Sequencer on the supervisor slot, run by daemon::LockStepScheduler in simulated time, so that a
-/// headless run uses the same components as surefootd.
+/// Sequencer on the supervisor slot and Locomotion (the crawl MPC) on the planning slot, run by
+/// daemon::LockStepScheduler in simulated time, so that a headless run uses the same components
+/// as surefootd. Each MPC solution takes effect one mpc period after the state it was solved on.
 
 #include <chrono>
 #include <memory>
@@ -14,6 +15,7 @@
 #include "config/controller_config.h"
 #include "config/robot_config.h"
 #include "daemon/daemon_config.h"
+#include "daemon/locomotion.h"
 #include "daemon/lockstep_scheduler.h"
 #include "daemon/rt_cycle.h"
 #include "daemon/sequencer.h"
@@ -36,6 +38,10 @@ class DaemonController final : public Controller {
   void Reset(const hal::RobotState& state) override;
   void Step(std::chrono::nanoseconds t, const hal::RobotState& state,
             hal::RobotCommand* command) override;
+  /// An operator's command, as the DDS bridge would hand it on once validated (the caller
+  /// validates: daemon::CommandValidator); the Sequencer applies it at its next step. Commands
+  /// given between two supervisor steps: the latest wins, as with the bridge.
+  void Command(const daemon::ValidatedCommand& command);
   std::string_view name() const override { return "daemon"; }
 
   /// The rt cycle's state after the last Step. Precondition: Reset was called.
@@ -49,6 +55,9 @@ class DaemonController final : public Controller {
   daemon::StandTorques feed_forward_;
   daemon::SchedulerPeriods periods_;
   std::optional<daemon::RtCycle> cycle_;
+  std::optional<daemon::Locomotion> locomotion_;
+  daemon::TripleBuffer<daemon::ValidatedCommand> commands_;
+  std::uint64_t commands_sent_ = 0;
   std::optional<daemon::Sequencer> sequencer_;
   std::optional<daemon::LockStepScheduler> scheduler_;
 };

@@ -36,3 +36,9 @@ if(TARGET surefoot_wbc_controller AND TARGET surefoot_daemon)
     DEPS surefoot::wbc_controller surefoot::daemon LABELS wbc sim daemon)
 endif()
 # ---- end wbc ----
+
+# ---- walking: the daemon's parts (RtCycle + Locomotion + Sequencer) in lock-step ----
+if(TARGET surefoot_sim_daemon)
+  surefoot_add_gtest(walk_daemon_test SOURCES walk_daemon_test.cc
+    DEPS surefoot::sim_daemon LABELS walk daemon sim TIMEOUT 600)
+endif()
