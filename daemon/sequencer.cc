@@ -1,11 +1,31 @@
 #include "daemon/sequencer.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace surefoot::daemon {
 namespace {
 
 void Issue(Request request, OperatorIntent* intent) {
   ++intent->sequence;
   intent->request = request;
+}
+
+// The unit direction, in the base heading frame, from the estimated base to `target_W`; false
+// when there is no valid estimate or the target is reached.
+bool AimAt(const DaemonState& state, const std::array<double, 2>& target_W,
+           std::array<double, 2>* direction_B) {
+  if (!state.estimate.valid) return false;
+  const double dx = target_W[0] - state.estimate.p_WB[0];
+  const double dy = target_W[1] - state.estimate.p_WB[1];
+  const double distance = std::hypot(dx, dy);
+  if (distance < Sequencer::kTargetTolerance_m) return false;
+  const auto& q = state.estimate.quaternion_WB;  // (w, x, y, z)
+  const double yaw = std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
+  const double c = std::cos(yaw);
+  const double s = std::sin(yaw);
+  *direction_B = {(c * dx + s * dy) / distance, (-s * dx + c * dy) / distance};
+  return true;
 }
 
 }  // namespace
@@ -27,13 +47,24 @@ OperatorMode OperatorModeOf(const DaemonState& state) {
 
 void Sequencer::Apply(const ValidatedCommand& command, const DaemonState& state,
                       OperatorIntent* intent) {
+  if (command.kind != CommandKind::kWalk) target_active_ = false;
   switch (command.kind) {
     case CommandKind::kStand:
     case CommandKind::kStop:
       Issue(Request::kStand, intent);
       break;
     case CommandKind::kWalk:
-      intent->walk_direction_B = command.walk.direction_B;
+      target_active_ = command.walk.goal == GoalKind::kTarget;
+      target_W_ = command.walk.target_W;
+      if (target_active_) {
+        if (!AimAt(state, target_W_, &intent->walk_direction_B)) {
+          target_active_ = false;  // there already (or no estimate yet): stand
+          Issue(Request::kStand, intent);
+          break;
+        }
+      } else {
+        intent->walk_direction_B = command.walk.direction_B;
+      }
       Issue(Request::kWalk, intent);
       break;
     case CommandKind::kDamp:
@@ -55,6 +86,26 @@ void Sequencer::Apply(const ValidatedCommand& command, const DaemonState& state,
   pending_sequence_ = intent->sequence;
 }
 
+void Sequencer::FollowTarget(const DaemonState& state, OperatorIntent* intent) {
+  if (state.mode != ControlMode::kWalking) {
+    target_active_ = false;  // the walk ended otherwise (a fault, a fallback, another command)
+    return;
+  }
+  std::array<double, 2> direction{};
+  if (!AimAt(state, target_W_, &direction)) {
+    target_active_ = false;
+    Issue(Request::kStand, intent);  // arrived: stop, and stand there
+    return;
+  }
+  // Re-aim when the heading to the target has turned by more than kReaim_rad.
+  const auto& now = intent->walk_direction_B;
+  const double turn = std::acos(std::clamp(now[0] * direction[0] + now[1] * direction[1], -1.0, 1.0));
+  if (turn > kReaim_rad) {
+    intent->walk_direction_B = direction;
+    Issue(Request::kWalk, intent);
+  }
+}
+
 void Sequencer::Step(const DaemonState& state, OperatorIntent* intent) {
   if (!started_) {
     started_ = true;
@@ -64,6 +115,7 @@ void Sequencer::Step(const DaemonState& state, OperatorIntent* intent) {
   if (commands_ != nullptr && commands_->Fetch() && !shutting_down) {
     Apply(commands_->latest(), state, intent);
   }
+  if (target_active_ && state.applied_intent >= intent->sequence) FollowTarget(state, intent);
   if (pending_command_id_ != 0 && state.applied_intent >= pending_sequence_) {
     applied_command_id_.store(pending_command_id_, std::memory_order_release);
     pending_command_id_ = 0;

@@ -6,6 +6,7 @@
 /// itself reaches the rt loop through RtScheduler::RequestEStop); on shutdown sit down (or stay
 /// damping), then tell the main thread that the robot is safe.
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 
@@ -22,6 +23,9 @@ OperatorMode OperatorModeOf(const DaemonState& state);
 /// An identity. `Step` runs on the supervisor thread; the other calls are for any thread.
 class Sequencer final : public SupervisorComponent {
  public:
+  static constexpr double kTargetTolerance_m = 0.05;  ///< a walk to a target stops this close
+  static constexpr double kReaim_rad = 0.26;          ///< about 15 degrees
+
   /// `commands` (may be null: no operator commands) is read on the supervisor thread only and
   /// must outlive the sequencer.
   explicit Sequencer(bool stand_on_start, TripleBuffer<ValidatedCommand>* commands = nullptr)
@@ -30,7 +34,9 @@ class Sequencer final : public SupervisorComponent {
   /// A command maps to the rt loop's requests: stand -> kStand; damp -> kSitDown when up
   /// (nothing while already sitting down, kDamp otherwise); stop -> kStand (stand still; while
   /// walking: end the swing, then stand; a no-op while standing); walk -> kWalk in the command's
-  /// direction; reset -> one more reset; e-stop -> nothing more; return-safe changes nothing
+  /// direction, or, for a walk to a target, towards the target from the estimated base (re-aimed
+  /// when the bearing turns by more than kReaim_rad, and a stop once within kTargetTolerance_m);
+  /// reset -> one more reset; e-stop -> nothing more; return-safe changes nothing
   /// (without the probing state machine's safe footholds the validator refuses it).
   /// Commands after RequestShutdown are not applied.
   void Step(const DaemonState& state, OperatorIntent* intent) override;
@@ -47,11 +53,14 @@ class Sequencer final : public SupervisorComponent {
 
  private:
   void Apply(const ValidatedCommand& command, const DaemonState& state, OperatorIntent* intent);
+  void FollowTarget(const DaemonState& state, OperatorIntent* intent);
 
   bool stand_on_start_;
   TripleBuffer<ValidatedCommand>* commands_;
   bool started_ = false;
   std::uint64_t sit_down_sequence_ = 0;  // 0: no sit-down asked for yet
+  bool target_active_ = false;           // a walk to target_W_ is in progress
+  std::array<double, 2> target_W_{};
   std::uint64_t pending_command_id_ = 0;  // applied once the rt loop takes pending_sequence_
   std::uint64_t pending_sequence_ = 0;
   std::atomic<bool> shutdown_requested_{false};

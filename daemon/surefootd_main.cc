@@ -95,6 +95,10 @@ int Main(int argc, char** argv) {
   bridge_config.telemetry_rate_hz = options.telemetry_rate_hz;
   bridge_config.limits.locomotion = true;  // the crawl MPC (Locomotion) on the mpc thread
   bridge_config.limits.probing = false;    // no probing state machine yet: walk --no-probe only
+  // The crawl walks at the gait's pace (one target distance per stride) and does not turn.
+  bridge_config.limits.max_speed =
+      controller.gait.target_distance_m / controller.gait.stride_duration_s * (1.0 + 1e-9);
+  bridge_config.limits.max_yaw_rate = 0.0;
   // Before the hardware is activated: a DDS or security misconfiguration stops us here.
   DdsBridge bridge(bridge_config, DaemonBridgeHooks(daemon, &commands));
   daemon.Start();

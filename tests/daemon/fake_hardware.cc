@@ -33,7 +33,9 @@ DaemonConfig TestDaemonConfig() {
 }
 
 config::ControllerConfig TestControllerConfig() {
-  config::ControllerConfig controller;
+  // The shipped file (the MPC, WBC and estimator figures a daemon needs), with a short stand-up.
+  config::ControllerConfig controller =
+      config::LoadControllerConfig(SUREFOOT_SOURCE_DIR "/config/controller.yaml");
   controller.stand_up.duration_s = 0.4;
   return controller;
 }

@@ -5,8 +5,10 @@
 // operator sees). Commands surefootctl cannot send (stale, replayed) come from a test-side
 // writer (test_operator.h). Each test starts its own daemon in a partition of its own.
 //
-// Not tested here: walking (and losing the operator while walking) needs the locomotion
-// controller, which surefootd does not have yet; it refuses walks (RefusesWalk below).
+// Walking is the crawl MPC without probing (walk --no-probe): surefootctl walk stays in the
+// foreground as the operator's dead-man switch, and losing it (SIGKILL: its liveliness lease
+// runs out) stops the robot. Probing walks and return-safe are refused until the probing state
+// machine exists.
 
 #include <gtest/gtest.h>
 
@@ -218,14 +220,72 @@ TEST_F(SurefootdTest, RefusesIllegalTransitionWithoutEffect) {
   EXPECT_EQ(State().mode, daemon::ControlMode::kDamping);
 }
 
-TEST_F(SurefootdTest, RefusesWalkWithoutALocomotionController) {
+TEST_F(SurefootdTest, RefusesProbingWalksAndReturnSafeWithoutTheProbingStateMachine) {
   StandUp();
   ExpectRefused(Ctl({"walk"}), "unavailable",
-                "walking is not available in this build: no locomotion controller");
-  ExpectRefused(Ctl({"return-safe"}), "unavailable", "no locomotion controller");
+                "walk.probe = true is not available in this daemon: no probing state machine");
+  ExpectRefused(Ctl({"return-safe"}), "unavailable", "no remembered safe footholds");
   std::this_thread::sleep_for(milliseconds(300));
   EXPECT_EQ(State().mode, daemon::ControlMode::kStanding);
   EXPECT_EQ(JsonField(Status().out, "applied_command_id"), "1");  // the stand
+}
+
+TEST_F(SurefootdTest, RefusesAWalkFasterThanTheCrawlWithoutEffect) {
+  StandUp();
+  ExpectRefused(Ctl({"walk", "--no-probe", "--speed", "0.05"}), "out-of-range",
+                "walk.speed = 0.05 m/s is out of range");
+  ExpectRefused(Ctl({"walk", "--no-probe", "--yaw-rate", "0.1"}), "out-of-range",
+                "walk.yaw_rate = 0.1 rad/s is out of range");
+  std::this_thread::sleep_for(milliseconds(300));
+  EXPECT_EQ(State().mode, daemon::ControlMode::kStanding);
+}
+
+// The estimated base position (odometry) from the segment.
+double EstimatedX(const daemon::DaemonState& state) { return state.estimate.p_WB[0]; }
+
+TEST_F(SurefootdTest, WalkCrawlsForwardAndCtrlCOnTheClientStopsItStanding) {
+  StandUp();
+  const double x0 = EstimatedX(State());
+  ChildProcess walk({kSurefootctl, "--json", "--robot", robot_, "--timeout", "2", "walk",
+                     "--no-probe"});
+  ASSERT_TRUE(Eventually([this] { return State().mode == daemon::ControlMode::kWalking; },
+                         seconds(3)))
+      << Log() << walk.Peek().out << walk.Peek().err;
+  EXPECT_TRUE(Eventually([this] { return Mode() == "WALKING"; }, seconds(2)));
+  // A stride (4 s) moves the base 10 cm: after about one, it has moved forward.
+  std::this_thread::sleep_for(seconds(5));
+  daemon::DaemonState state = State();
+  EXPECT_EQ(state.mode, daemon::ControlMode::kWalking) << Log();
+  EXPECT_EQ(state.walk.fallbacks, 0u);
+  EXPECT_GT(state.walk.tracked_solution, 0u);
+  EXPECT_GT(EstimatedX(state) - x0, 0.04) << "walked " << EstimatedX(state) - x0 << " m";
+  walk.Signal(SIGINT);  // the operator's Ctrl-C: stop
+  const ChildResult ended = walk.Wait(seconds(10));
+  EXPECT_EQ(ended.exit_code, 0) << ended.out << ended.err;
+  EXPECT_TRUE(Eventually([this] { return State().mode == daemon::ControlMode::kBalancing; },
+                         seconds(6)))
+      << Log();
+  EXPECT_EQ(Mode(), "STANDING");
+  EXPECT_FALSE(State().safety.damping);
+}
+
+TEST_F(SurefootdTest, LosingTheWalkingOperatorStopsTheRobot) {
+  StandUp();
+  ChildProcess walk({kSurefootctl, "--json", "--robot", robot_, "--timeout", "2", "--lease",
+                     "0.5", "walk", "--no-probe"});
+  ASSERT_TRUE(Eventually([this] { return State().mode == daemon::ControlMode::kWalking; },
+                         seconds(3)))
+      << Log() << walk.Peek().out << walk.Peek().err;
+  std::this_thread::sleep_for(seconds(1));
+  walk.Signal(SIGKILL);  // the operator vanishes without a word: only its lease runs out
+  walk.Wait(seconds(5));
+  // The bridge's own stop: walking -> stopping -> standing, not a fault.
+  EXPECT_TRUE(Eventually([this] { return State().walk.stopping; }, seconds(3))) << Log();
+  EXPECT_TRUE(Eventually([this] { return State().mode == daemon::ControlMode::kBalancing; },
+                         seconds(6)))
+      << Log();
+  EXPECT_FALSE(State().safety.damping);
+  EXPECT_TRUE(Contains(Log(), "is no longer alive: stop and stand")) << Log();
 }
 
 // A writer of the test's own (surefootctl stamps every command now and numbers it afresh).
