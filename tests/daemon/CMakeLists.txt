@@ -26,6 +26,10 @@ add_dependencies(daemon_shm_state_test shm_reader_probe)
 # the pthread lock functions in this binary only).
 surefoot_add_gtest(daemon_rt_alloc_test SOURCES rt_alloc_test.cc
   DEPS surefoot_daemon_testing ${CMAKE_DL_LIBS} LABELS daemon)
+if(TARGET surefoot_sim_daemon)  # the walking cycle needs a robot that walks: the ODE one
+  target_link_libraries(daemon_rt_alloc_test PRIVATE surefoot::sim_daemon)
+  target_compile_definitions(daemon_rt_alloc_test PRIVATE SUREFOOT_WALK_ALLOC_TEST)
+endif()
 
 # The systemd files: installed by `cmake --install`, consistent, the CAN script's behaviour.
 add_test(NAME daemon_systemd_install

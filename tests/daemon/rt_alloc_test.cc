@@ -27,6 +27,11 @@
 #include "daemon/rt_scheduler.h"
 #include "daemon/shm_state.h"
 #include "tests/daemon/fake_hardware.h"
+#ifdef SUREFOOT_WALK_ALLOC_TEST
+#include "config/config_loader.h"
+#include "sim/daemon_controller.h"
+#include "sim/simulation.h"
+#endif
 
 namespace {
 
@@ -44,6 +49,10 @@ void CountLock() {
 }  // namespace
 
 // ---- allocation counting ----
+// GCC 12 flags free() on memory from operator new once it inlines these replacements (as it may
+// in this larger binary); here that pairing is the point (both sides are ours).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t size) {
   CountAllocation();
   if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
@@ -68,6 +77,7 @@ void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
 void operator delete[](void* memory, std::size_t) noexcept { std::free(memory); }
 void operator delete(void* memory, std::align_val_t) noexcept { std::free(memory); }
 void operator delete(void* memory, std::size_t, std::align_val_t) noexcept { std::free(memory); }
+#pragma GCC diagnostic pop
 
 #if !defined(__SANITIZE_ADDRESS__)
 extern "C" {
@@ -339,6 +349,57 @@ TEST(RtAllocationTest, RtThreadAllocatesNothingAndLocksNothingOverThousandsOfCyc
   scheduler.ReadState(&state);
   EXPECT_GE(state.cycle, 3000u);
 }
+
+#ifdef SUREFOOT_WALK_ALLOC_TEST
+// Walking: the lock-step tick (Sequencer, the rt cycle with the WBC tracking the MPC, Locomotion's
+// SQP step and its hand-off) on the ODE robot, counted from the walk command over two strides.
+TEST(RtAllocationTest, WalkingCycleAndMpcStepAllocateNothingAndLockNothing) {
+  const model::RobotModel model =
+      model::RobotModel::LoadFromFile(SUREFOOT_SOURCE_DIR "/config/aliengo.urdf");
+  const config::RobotConfig robot = config::LoadRobotConfig(SUREFOOT_SOURCE_DIR "/config/robot.yaml");
+  const config::ControllerConfig controller =
+      config::LoadControllerConfig(SUREFOOT_SOURCE_DIR "/config/controller.yaml");
+  sim::Simulation simulation(model, sim::LoadSimConfig(SUREFOOT_SOURCE_DIR "/config/sim.yaml"),
+                             sim::TerrainSpec{}, sim::StartPose{}, model::NominalStanceJoints(), 3);
+  sim::DaemonController daemon(model, robot, controller, 9.81);
+  hal::Hardware& hardware = simulation.hardware();
+  hardware.Init();
+  hardware.Configure();
+  hardware.Activate();
+  hal::RobotState measured;
+  hal::RobotCommand command;
+  hardware.Read(&measured);
+  daemon.Reset(measured);
+  auto cycle = [&](bool counted) {
+    hardware.Read(&measured);
+    t_counting = counted;
+    daemon.Step(measured.stamp, measured, &command);
+    t_counting = false;
+    hardware.Write(command);
+    for (int i = 0; i < 4; ++i) simulation.Step();
+  };
+  for (int i = 0; i < 750 && daemon.state().mode != ControlMode::kStanding; ++i) cycle(false);
+  ASSERT_EQ(daemon.state().mode, ControlMode::kStanding);
+  ValidatedCommand walk;
+  walk.kind = CommandKind::kWalk;
+  walk.walk.probe = false;
+
+  const Counts before = CountsNow();
+  t_counting = true;
+  daemon.Command(walk);
+  t_counting = false;
+  std::uint64_t tracked = 0;
+  for (int i = 0; i < 2000; ++i) {  // two strides of 4 s at 250 Hz
+    cycle(true);
+    tracked = std::max(tracked, daemon.state().walk.tracked_solution);
+  }
+  const Counts after = CountsNow();
+  EXPECT_EQ(after.allocations - before.allocations, 0);
+  EXPECT_EQ(after.locks - before.locks, 0);
+  EXPECT_EQ(daemon.state().mode, ControlMode::kWalking) << "the counted cycles should walk";
+  EXPECT_GT(tracked, 500u) << "the counted cycles should have tracked MPC solutions";
+}
+#endif
 
 }  // namespace
 }  // namespace surefoot::daemon
