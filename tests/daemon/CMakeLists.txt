@@ -6,7 +6,7 @@ target_compile_definitions(surefoot_daemon_testing PRIVATE SUREFOOT_SOURCE_DIR="
 surefoot_target_defaults(surefoot_daemon_testing)
 
 foreach(test wait_free loop_stats rt_thread safety_supervisor rt_cycle lockstep_scheduler
-             rt_scheduler notify daemon options)
+             rt_scheduler notify daemon options sequencer)
   surefoot_add_gtest(daemon_${test}_test SOURCES ${test}_test.cc
     DEPS surefoot_daemon_testing LABELS daemon)
 endforeach()
