@@ -196,5 +196,24 @@ TEST(StandUpControllerTest, NegativeGainIsRefused) {
   }
 }
 
+TEST(DaemonConfigTest, MpcAgesOutsideTheirRangesAreRefusedWithFieldAndValue) {
+  DaemonConfig config = testing::TestDaemonConfig();
+  config.mpc_max_age = std::chrono::seconds(3);
+  try {
+    ValidateDaemonConfig(config);
+    ADD_FAILURE() << "mpc_max_age = 3 s accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_STREQ(error.what(), "daemon.mpc_max_age = 3 s is out of range: (0, 2] s");
+  }
+  config = testing::TestDaemonConfig();
+  config.mpc_first_solution_timeout = std::chrono::nanoseconds(0);
+  try {
+    ValidateDaemonConfig(config);
+    ADD_FAILURE() << "mpc_first_solution_timeout = 0 accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_STREQ(error.what(), "daemon.mpc_first_solution_timeout = 0 s is out of range: (0, 10] s");
+  }
+}
+
 }  // namespace
 }  // namespace surefoot::daemon
