@@ -121,10 +121,12 @@ OptimalControlProblem MakeLocomotionProblem(const CentroidalModel& model,
       std::string(n::kFinalStateTracking), final_cost_duration_s * q));
 
   problem.equalities.push_back(
-      std::make_unique<StanceFootVelocityConstraint>(std::string(n::kStanceFootVelocity)));
+      std::make_unique<StanceFootVelocityConstraint>(std::string(n::kStanceFootVelocity),
+                                                     kFootPositionErrorGain));
   problem.equalities.push_back(std::make_unique<SwingZeroForceConstraint>(std::string(n::kSwingZeroForce)));
   problem.equalities.push_back(
-      std::make_unique<SwingNormalVelocityConstraint>(std::string(n::kSwingNormalVelocity)));
+      std::make_unique<SwingNormalVelocityConstraint>(std::string(n::kSwingNormalVelocity),
+                                                      kFootPositionErrorGain));
 
   Vector12 lower, upper, v_max;
   constexpr double kInf = std::numeric_limits<double>::infinity();

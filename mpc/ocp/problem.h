@@ -48,6 +48,18 @@ inline constexpr std::string_view kSupportPolygon = "support_polygon";
 inline constexpr std::string_view kProbingForce = "probing_force";
 }  // namespace term_names
 
+/// k_p, 1/s, of the position feedback in the foot velocity constraints (normal direction only:
+/// SwingNormalVelocityConstraint, StanceFootVelocityConstraint; OCS2's positionErrorGain). A
+/// project value, as MpcConfig has no field for it. Explicit Euler with the velocity constraints
+/// alone lands swing feet above the ground (3 cm at the TO's 0.1 s, 3 mm at the MPC's 0.015 s) and
+/// lets stance feet creep; the feedback corrects the drift with a time constant of 1 / k_p. What
+/// it cannot correct within the last swing step is that step's own Euler error (second-order
+/// kinematics, up; the velocity reference sampled at the step's start, down): at 7 1/s the two
+/// cancel for the default swing shape at both 0.1 s and 0.05 s (touch-downs within 1 mm; each
+/// 1 1/s more or less moves them about 3.5 mm at 0.1 s). Tested by ToStrideTest and
+/// SqpSolverTest (feet in stance within 3 mm of the ground).
+inline constexpr double kFootPositionErrorGain = 7.0;
+
 /// Move-only plain data (the terms are identities).
 struct OptimalControlProblem {
   explicit OptimalControlProblem(CentroidalModel centroidal_model)

@@ -137,9 +137,12 @@ void StanceFootVelocityConstraint::Calc(const NodeContext& node, bool jacobians,
   int r = 0;
   for (std::size_t l = 0; l < kNumFeet; ++l) {
     if (!node.params.contact[l]) continue;
-    out->value.segment<3>(r) = node.kin.v_WF[l];
+    const Vector3& n = node.params.normal_W[l];
+    out->value.segment<3>(r) =
+        node.kin.v_WF[l] + (k_p_ * n.dot(node.kin.p_WF[l] - node.params.p_WF_ref[l])) * n;
     if (jacobians) {
-      out->dhdx.middleRows<3>(r) = node.kin.dv_WF_dx[l];
+      out->dhdx.middleRows<3>(r).noalias() =
+          node.kin.dv_WF_dx[l] + (k_p_ * n) * (n.transpose() * node.kin.dp_WF_dx[l]);
       out->dhdu.middleRows<3>(r) = node.kin.dv_WF_du[l];
     }
     r += 3;
@@ -177,9 +180,10 @@ void SwingNormalVelocityConstraint::Calc(const NodeContext& node, bool jacobians
   for (std::size_t l = 0; l < kNumFeet; ++l) {
     if (node.params.contact[l]) continue;
     const Vector3& n = node.params.normal_W[l];
-    out->value(r) = n.dot(node.kin.v_WF[l] - node.params.v_WF_ref[l]);
+    out->value(r) = n.dot(node.kin.v_WF[l] - node.params.v_WF_ref[l]) +
+                    k_p_ * n.dot(node.kin.p_WF[l] - node.params.p_WF_ref[l]);
     if (jacobians) {
-      out->dhdx.row(r) = n.transpose() * node.kin.dv_WF_dx[l];
+      out->dhdx.row(r) = n.transpose() * (node.kin.dv_WF_dx[l] + k_p_ * node.kin.dp_WF_dx[l]);
       out->dhdu.row(r) = n.transpose() * node.kin.dv_WF_du[l];
     }
     ++r;

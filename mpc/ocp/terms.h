@@ -69,13 +69,23 @@ class FootVelocityTrackingCost final : public CostTerm {
 // Equality constraints (h = 0)
 // ---------------------------------------------------------------------------------------------
 
-/// Stance feet do not move: v_WF(x, u) = 0, three rows per stance foot.
+/// Stance feet do not move, and along the surface normal they are held on their foothold's plane
+/// (OCS2's zero-velocity constraint with its positionErrorGain):
+///   v_WF + k_p n n.(p_WF - p_WF_ref) = 0,
+/// three rows per stance foot. Without the feedback (k_p = 0) explicit Euler lets a stance foot
+/// creep off the ground by the second-order terms of the kinematics, about 3 mm over a 4 s stride
+/// at 0.1 s steps. The tangential position is not fed back: it is the optimised foothold.
 class StanceFootVelocityConstraint final : public ConstraintTerm {
  public:
-  explicit StanceFootVelocityConstraint(std::string name) : ConstraintTerm(std::move(name)) {}
+  /// position_error_gain k_p >= 0, 1/s (kFootPositionErrorGain in MakeLocomotionProblem).
+  StanceFootVelocityConstraint(std::string name, double position_error_gain)
+      : ConstraintTerm(std::move(name)), k_p_(position_error_gain) {}
   int max_rows() const override { return 12; }
   int CalcNumRows(const NodeParams& params) const override;
   void Calc(const NodeContext& node, bool jacobians, ConstraintValues* out) const override;
+
+ private:
+  double k_p_;
 };
 
 /// Swing feet carry no force: f_i = 0, three rows per swing foot.
@@ -87,14 +97,24 @@ class SwingZeroForceConstraint final : public ConstraintTerm {
   void Calc(const NodeContext& node, bool jacobians, ConstraintValues* out) const override;
 };
 
-/// Swing feet follow the reference along the surface normal: n.(v_WF - v_WF_ref) = 0, one row per
-/// swing foot; the tangential motion stays free for the foothold optimisation.
+/// Swing feet follow the reference along the surface normal, with feedback on the position error
+/// (OCS2's NormalVelocityConstraint with its positionErrorGain):
+///   n.(v_WF - v_WF_ref) + k_p n.(p_WF - p_WF_ref) = 0,
+/// one row per swing foot; the tangential motion stays free for the foothold optimisation.
+/// Without the feedback (k_p = 0) explicit Euler integrates the reference velocity with a drift
+/// of about 0.2 m/s times the time step (the lift-off velocity is sampled, the touch-down one is
+/// not), so the foot lands that much above the ground: 2 cm at the TO's 0.1 s.
 class SwingNormalVelocityConstraint final : public ConstraintTerm {
  public:
-  explicit SwingNormalVelocityConstraint(std::string name) : ConstraintTerm(std::move(name)) {}
+  /// position_error_gain k_p >= 0, 1/s (kFootPositionErrorGain in MakeLocomotionProblem).
+  SwingNormalVelocityConstraint(std::string name, double position_error_gain)
+      : ConstraintTerm(std::move(name)), k_p_(position_error_gain) {}
   int max_rows() const override { return 4; }
   int CalcNumRows(const NodeParams& params) const override;
   void Calc(const NodeContext& node, bool jacobians, ConstraintValues* out) const override;
+
+ private:
+  double k_p_;
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -15,10 +15,10 @@
 ///
 /// Time step: 0.1 s by default. The flat stride then solves in about 60 ms of CPU (40 intervals,
 /// 1944 variables); at 0.05 s it takes about 120 ms and at the MPC's 0.015 s about 400 ms
-/// (bench/bench_mpc.cc, BM_StrideTo). With explicit Euler and a swing that follows its normal
-/// velocity reference, a coarser step lands the feet a little above the plane (about 3 cm at
-/// 0.1 s, 1.5 cm at 0.05 s): the tangential touch-down positions and the forces are what the
-/// probing uses.
+/// (bench/bench_mpc.cc, BM_StrideTo). Feet land on the ground at these steps (within 1 mm at
+/// 0.1 s and 0.05 s) thanks to the position feedback of the foot velocity constraints
+/// (kFootPositionErrorGain in mpc/ocp/problem.h); following the normal velocity reference alone,
+/// explicit Euler landed them 3 cm above it at 0.1 s.
 ///
 /// Touch-down positions: the foot positions at the first stance node after each swing, p_WF(x_k)
 /// by the leg kinematics of the joint positions in the state. They are free in the tangential

@@ -3,12 +3,16 @@
 // model at the nominal stance, and an MpcConfig with tracking weights (controller.yaml's values
 // are the loader's business; these are the tests' own, stated here once).
 
+#include <algorithm>
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include "config/controller_config.h"
 #include "model/algorithms.h"
 #include "model/robot_model.h"
 #include "mpc/ocp/centroidal_model.h"
+#include "mpc/ocp/plan.h"
 
 namespace surefoot::mpc::testing {
 
@@ -44,6 +48,25 @@ inline StateVector NominalStandingState() {
   Matrix3 J;
   m.leg(0).Calc(q.segment<3>(0), &p_BF, &J);
   return m.MakeState(Vector3(0.0, 0.0, -p_BF.z()), Vector3::Zero(), q);
+}
+
+/// Largest distance (m) along the surface normal between a foot that `plan` has in stance and its
+/// foothold, over the nodes of a trajectory (times[k], states[k]).
+inline double CalcMaxStanceFootHeightError(const Plan& plan, const std::vector<double>& times,
+                                           const std::vector<StateVector>& states) {
+  const CentroidalModel& m = AliengoCentroidal();
+  double worst = 0.0;
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    NodeParams params;
+    plan.Sample(m, times[k], &params);
+    NodeKinematics kin;
+    m.CalcKinematics(states[k], InputVector::Zero(), false, &kin);
+    for (std::size_t l = 0; l < kNumFeet; ++l) {
+      if (!params.contact[l]) continue;
+      worst = std::max(worst, std::abs(params.normal_W[l].dot(kin.p_WF[l] - params.p_WF_ref[l])));
+    }
+  }
+  return worst;
 }
 
 }  // namespace surefoot::mpc::testing

@@ -122,6 +122,25 @@ TEST_F(SqpSolverTest, CrawlKeepsTheComOverTheSupportTriangleAndForcesInTheirCone
   EXPECT_NEAR(x(idx::kBasePosition), CentredStandingState()(idx::kBasePosition) + 0.1, 0.02);
 }
 
+// FR swings on [0.5, 1.0) s; from t = 0.3 s the converged 67-stage horizon lands it and keeps
+// every stance foot on the ground (without the position feedback of the foot velocity
+// constraints, kFootPositionErrorGain, it lands 3 mm high).
+TEST_F(SqpSolverTest, CrawlLandsTheSwingFootOnTheGround) {
+  const StateVector x0 = CentredStandingState();
+  config::GaitConfig gait;
+  CrawlRequest request;
+  request.first_leg = 0;
+  request.base_displacement_B = Vector3(gait.target_distance_m, 0.0, 0.0);
+  problem_.plan = MakeCrawlPlan(AliengoCentroidal(), x0, 0.0, gait, request);
+  SqpSolver solver(problem_, mpc_, ConvergedSettings());
+  ASSERT_TRUE(IsUsable(solver.Solve(0.3, x0)));
+  const Policy& policy = solver.policy();
+  ASSERT_LT(policy.start_time(), problem_.plan.schedule.swing(0).t_liftoff);
+  ASSERT_GT(policy.end_time(), problem_.plan.schedule.swing(0).t_touchdown + 0.1);
+  EXPECT_LT(testing::CalcMaxStanceFootHeightError(problem_.plan, policy.times(), policy.states()),
+            0.003);
+}
+
 // The paper's Fig. 7: probing at FR with half the weight, more than the other three legs can
 // balance with the CoM inside their triangle. Closed loop on the model (MPC at 100 Hz, one
 // real-time iteration per call) from a stance with the CoM 6 cm inside that triangle.

@@ -3,6 +3,9 @@
 // to convergence. They must reach the same optimum.
 
 #include <cmath>
+#include <vector>
+
+#include <Eigen/Dense>
 
 #include <gtest/gtest.h>
 
@@ -13,6 +16,43 @@
 
 namespace surefoot::mpc {
 namespace {
+
+// Stationarity of the SQP's point in the NLP both solve (mpc/to/transcription.h, inequalities as
+// barriers): min over multipliers of |grad cost + J' lambda| (max norm, x_0 excluded: it is
+// fixed), relative to |grad cost|.
+double CalcKktResidual(const OptimalControlProblem& problem, const SqpSolver& sqp) {
+  InequalityTreatment soft;
+  soft.hard = false;
+  StrideTranscription nlp(problem, soft, TranscriptionHessian::kNone);
+  const Policy& policy = sqp.policy();
+  nlp.Setup(policy.start_time(), policy.states().front(), sqp.num_stages(), sqp.stage_duration());
+  const int n = nlp.num_variables();
+  const int m = nlp.num_constraints();
+  std::vector<double> z(static_cast<std::size_t>(n));
+  for (int k = 0; k <= sqp.num_stages(); ++k) {
+    const auto s = static_cast<std::size_t>(k);
+    Eigen::Map<StateVector> x(z.data() + StrideTranscription::StateOffset(k));
+    x = policy.states()[s];
+    if (k == sqp.num_stages()) break;
+    Eigen::Map<InputVector> u(z.data() + StrideTranscription::InputOffset(k));
+    u = policy.inputs()[s];
+  }
+  nlp.SetPoint(z.data());
+  Eigen::VectorXd gradient(n);
+  nlp.CalcCostGradient(gradient.data());
+  const int nnz = nlp.num_jacobian_nonzeros();
+  std::vector<int> rows(static_cast<std::size_t>(nnz)), cols(static_cast<std::size_t>(nnz));
+  std::vector<double> values(static_cast<std::size_t>(nnz));
+  nlp.GetJacobianStructure(rows.data(), cols.data());
+  nlp.CalcConstraintJacobian(values.data());
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(m, n);
+  for (std::size_t i = 0; i < values.size(); ++i) jacobian(rows[i], cols[i]) += values[i];
+  const int free = n - kStateDim;
+  const Eigen::MatrixXd Jt = jacobian.rightCols(free).transpose();
+  const Eigen::VectorXd g = gradient.tail(free);
+  const Eigen::VectorXd lambda = Jt.colPivHouseholderQr().solve(-g);
+  return (g + Jt * lambda).lpNorm<Eigen::Infinity>() / g.lpNorm<Eigen::Infinity>();
+}
 
 TEST(ToSqpAgreementTest, SqpAndIpoptReachTheSameOptimum) {
   const CentroidalModel& model = testing::AliengoCentroidal();
@@ -51,7 +91,7 @@ TEST(ToSqpAgreementTest, SqpAndIpoptReachTheSameOptimum) {
   ASSERT_EQ(ipopt.num_intervals(), sqp.num_stages());
   ASSERT_NEAR(ipopt.interval(), sqp.stage_duration(), 1e-15);
   // The same optimal cost, and both points satisfy the KKT conditions: Ipopt's residuals are
-  // small, and the SQP's point is feasible.
+  // small, and the SQP's point is feasible and stationary.
   const double cost_sqp = sqp.info().cost;
   const double cost_ipopt = ipopt.info().cost;
   EXPECT_LT(std::abs(cost_sqp - cost_ipopt), 1e-4 * std::abs(cost_ipopt))
@@ -59,6 +99,7 @@ TEST(ToSqpAgreementTest, SqpAndIpoptReachTheSameOptimum) {
   EXPECT_LT(ipopt.info().dual_infeasibility, 1e-6);
   EXPECT_LT(ipopt.info().constraint_violation, 1e-8);
   EXPECT_LT(sqp.info().constraint_violation, 1e-6);
+  EXPECT_LT(CalcKktResidual(problem, sqp), 1e-6);
   // The same trajectory.
   const StrideTrajectory& traj = ipopt.trajectory();
   const Policy& policy = sqp.policy();

@@ -87,6 +87,23 @@ TEST_F(ToStrideTest, FlatGroundEnvelopeCarriesMoreThanAQuarterOfTheWeight) {
   EXPECT_NEAR(env.p_WF.x() - plan.p_WF_initial[kFR].x(), 0.10, 0.02);
 }
 
+// Explicit Euler at the TO's 0.1 s, following the swing's normal velocity reference alone, lands
+// the feet 2.7 to 3.5 cm above the ground, and stance feet creep up by 3 mm over the stride; the
+// position feedback of the foot velocity constraints (kFootPositionErrorGain) keeps every foot
+// that the plan has in stance on the ground.
+TEST_F(ToStrideTest, StanceFeetStandOnTheGround) {
+  const Plan plan = MakeStridePlan(kFR);
+  ASSERT_TRUE(IsUsable(Solve(plan))) << optimizer_.info().message;
+  const StrideTrajectory& traj = optimizer_.trajectory();
+  const StrideResult result = CalcStrideResult(model_, plan, traj);
+  ASSERT_EQ(result.num_touchdowns, 4);
+  for (int i = 0; i < result.num_touchdowns; ++i) {
+    const OptimizedTouchdown& td = result.touchdowns[static_cast<std::size_t>(i)];
+    EXPECT_NEAR(td.p_WF.z(), td.p_WF_reference.z(), 0.003) << "leg " << td.leg << " at t " << td.t;
+  }
+  EXPECT_LT(testing::CalcMaxStanceFootHeightError(plan, traj.times, traj.states), 0.003);
+}
+
 // The Aliengo with its trunk made left-right symmetric: Unitree's trunk CoM sits 3.8 mm to the
 // left and its inertia has small y products, which shift about 1 N between the sides.
 const CentroidalModel& SymmetricAliengo() {
