@@ -62,7 +62,7 @@ struct Loop {
       : config(config::LoadControllerConfig(SUREFOOT_SOURCE_DIR "/config/controller.yaml")),
         estimator(testing::Aliengo(), config.estimation),
         wbc(testing::Aliengo(), config.wbc),
-        modes(testing::Aliengo()),
+        modes(testing::Aliengo(), config.balance, config.gait.nominal_height_m),
         rng(2025) {
     estimator.Reset(Measure(stamp, tau, &rng), true);
     modes.Start(estimator.estimate());

@@ -309,6 +309,25 @@ ControllerConfig LoadControllerConfig(const std::filesystem::path& file) {
   c.estimation.contact_samples = estimation.GetInt("contact_samples", 1, 100);
   c.estimation.momentum_observer_gain =
       estimation.GetDouble("momentum_observer_gain", Positive(1000.0));
+  const YamlMap filter = estimation.GetMap("base_state");
+  BaseStateFilterConfig& f = c.estimation.base_state;
+  f.accel_noise_mps2 = filter.GetDouble("accel_noise_mps2", Positive(100.0));
+  f.stance_foot_noise_m_per_sqrt_s =
+      filter.GetDouble("stance_foot_noise_m_per_sqrt_s", Positive(10.0));
+  f.swing_foot_noise_m_per_sqrt_s =
+      filter.GetDouble("swing_foot_noise_m_per_sqrt_s", Positive(100.0));
+  f.kinematics_noise_m = filter.GetDouble("kinematics_noise_m", Positive(1.0));
+  f.stance_velocity_noise_mps = filter.GetDouble("stance_velocity_noise_mps", Positive(100.0));
+  f.swing_velocity_noise_mps = filter.GetDouble("swing_velocity_noise_mps", Positive(1e6));
+  f.initial_position_sigma_m = filter.GetDouble("initial_position_sigma_m", Positive(10.0));
+  f.initial_velocity_sigma_mps = filter.GetDouble("initial_velocity_sigma_mps", Positive(10.0));
+  f.max_dt_s = filter.GetDouble("max_dt_s", Positive(1.0));
+  // A gap shorter than one rt period would shorten every prediction step.
+  const double wbc_period = 1.0 / c.loops.wbc_rate_hz;
+  if (f.max_dt_s < wbc_period) {
+    filter.Fail("max_dt_s", "shorter than one WBC period", FormatNumber(f.max_dt_s),
+                StrCat(">= 1 / loops.wbc_rate_hz = ", FormatNumber(wbc_period)));
+  }
 
   const YamlMap wbc = root.GetMap("wbc");
   c.wbc.kp_linear = wbc.GetArray<3>("kp_linear", {0.0, 1e5});
@@ -324,8 +343,38 @@ ControllerConfig LoadControllerConfig(const std::filesystem::path& file) {
              FormatNumber(c.wbc.max_normal_force_n),
              StrCat("> ", FormatNumber(c.wbc.min_normal_force_n)));
   }
-  c.wbc.force_bias_weight = wbc.GetDouble("force_bias_weight", {0.0, 1e6});
+  // The bias term is what keeps the QP strictly convex when the wrench leaves a null space.
+  c.wbc.force_bias_weight = wbc.GetDouble("force_bias_weight", Positive(1e6));
   c.wbc.friction_coefficient = wbc.GetDouble("friction_coefficient", Positive(2.0));
+  c.wbc.wrench_weights = wbc.GetArray<6>("wrench_weights", Positive(1e6));
+  c.wbc.compensate_disturbance = wbc.GetBool("compensate_disturbance");
+  c.wbc.max_compensated_force_n = wbc.GetDouble("max_compensated_force_n", Positive(5000.0));
+  c.wbc.max_compensated_torque_nm = wbc.GetDouble("max_compensated_torque_nm", Positive(1000.0));
+  c.wbc.torque_limit_fraction = wbc.GetDouble("torque_limit_fraction", Positive(1.0));
+
+  const YamlMap balance = root.GetMap("balance");
+  // The stand holds gait.nominal_height_m; the modes accept (0.1, 0.7) (the legs reach 0.5 m).
+  constexpr Range kStandHeight{.min = 0.1, .max = 0.7, .min_exclusive = true, .max_exclusive = true};
+  if (!kStandHeight.Contains(c.gait.nominal_height_m)) {
+    gait.Fail("nominal_height_m", "outside the WBC stand's height range",
+              FormatNumber(c.gait.nominal_height_m), kStandHeight.ToString());
+  }
+  BalanceConfig& b = c.balance;
+  b.com_margin_m = balance.GetDouble("com_margin_m", {0.0, 0.2});
+  b.shift_duration_s = balance.GetDouble("shift_duration_s", Positive(10.0));
+  b.unload_duration_s = balance.GetDouble("unload_duration_s", Positive(10.0));
+  b.lift_height_m = balance.GetDouble("lift_height_m", Positive(0.3));
+  b.lift_duration_s = balance.GetDouble("lift_duration_s", Positive(10.0));
+  b.lower_duration_s = balance.GetDouble("lower_duration_s", Positive(10.0));
+  b.press_depth_m = balance.GetDouble("press_depth_m", {0.0, 0.1});
+  b.reload_duration_s = balance.GetDouble("reload_duration_s", Positive(10.0));
+  b.reload_force_n = balance.GetDouble("reload_force_n", Positive(1000.0));
+  if (b.reload_force_n >= c.wbc.max_normal_force_n) {
+    balance.Fail("reload_force_n", "not below the WBC's normal-force limit",
+                 FormatNumber(b.reload_force_n),
+                 StrCat("< wbc.max_normal_force_n = ", FormatNumber(c.wbc.max_normal_force_n)));
+  }
+  b.height_change_duration_s = balance.GetDouble("height_change_duration_s", Positive(10.0));
 
   const YamlMap stand_up = root.GetMap("stand_up");
   c.stand_up.duration_s = stand_up.GetDouble("duration_s", Positive(60.0));

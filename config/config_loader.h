@@ -31,7 +31,9 @@ RobotConfig LoadRobotConfig(const std::filesystem::path& file);
 /// Reads the controller parameters. Besides each key's range it checks: mpc_rate_hz <=
 /// wbc_rate_hz; dt_s <= horizon_s, and at most 1000 MPC intervals (see CalcMpcIntervalCount for
 /// how a horizon that dt does not divide is split); every barrier mu and delta > 0; WBC
-/// min_normal_force_n < max_normal_force_n; each envelope force held at least one MPC period.
+/// min_normal_force_n < max_normal_force_n; each envelope force held at least one MPC period;
+/// gait.nominal_height_m (the WBC stand's height) in (0.1, 0.7); balance.reload_force_n below
+/// wbc.max_normal_force_n; estimation.base_state.max_dt_s at least one WBC period.
 /// @throws ConfigError on any of the above, or if the file is missing or is not valid YAML.
 ControllerConfig LoadControllerConfig(const std::filesystem::path& file);
 

@@ -20,8 +20,9 @@ gait:
                                 # OCS2 liftOffVelocity.
   touchdown_velocity_mps: -0.2  # foot velocity along the normal at touch-down (negative: down),
                                 # m/s, [-2, 0]. Project (OCS2 -0.4; softer for probing).
-  nominal_height_m: 0.40        # base height above the local ground, m, [0.1, 1]. legged_control
-                                # Aliengo comHeight 0.4 (PARAMETERS.md 7).
+  nominal_height_m: 0.40        # base height above the local ground, m, [0.1, 1], and (0.1, 0.7)
+                                # as the WBC's stand height. legged_control Aliengo comHeight 0.4
+                                # (PARAMETERS.md 7).
 
 mpc:
   horizon_s: 1.0              # prediction horizon, s, (0, 10]. Paper II-C, IV.
@@ -79,6 +80,20 @@ estimation:
                                    # III-4 (value: project, about half a foot's share of weight).
   contact_samples: 3               # successive samples over the threshold, integer [1, 100]. ARCH.
   momentum_observer_gain: 50.0     # momentum-observer gain, 1/s, (0, 1000]. Project.
+  base_state:  # the base state Kalman filter (IMU + leg kinematics, estimation/
+               # base_state_estimator.h): noise standard deviations. Project values for the
+               # Aliengo's IMU and encoders at 250 Hz.
+    accel_noise_mps2: 0.2                  # IMU specific force per axis, m/s^2, (0, 100].
+    stance_foot_noise_m_per_sqrt_s: 0.002  # stance-foot random walk (slip), m/sqrt(s), (0, 10].
+    swing_foot_noise_m_per_sqrt_s: 1.0     # swing-foot random walk, m/sqrt(s), (0, 100].
+    kinematics_noise_m: 0.003              # foot position from the kinematics, m, (0, 1].
+    stance_velocity_noise_mps: 0.05        # no-slip constraint of a stance foot, m/s, (0, 100].
+    swing_velocity_noise_mps: 1000.0       # the same for a swing foot (no information: large),
+                                           # m/s, (0, 1e6].
+    initial_position_sigma_m: 0.01         # initial position uncertainty, m, (0, 10].
+    initial_velocity_sigma_mps: 0.05       # initial velocity uncertainty, m/s, (0, 10].
+    max_dt_s: 0.05                         # a longer gap between samples counts as this, s,
+                                           # (0, 1], >= 1 / loops.wbc_rate_hz.
 
 wbc:
   kp_linear: [1000.0, 1000.0, 1500.0]  # base position stiffness (x, y, z), N/m, each [0, 1e5].
@@ -93,9 +108,38 @@ wbc:
   min_normal_force_n: 5.0       # lower bound of f_n in the force-distribution QP, N, [0, 1000],
                                 # < max_normal_force_n. Project (keeps stance feet loaded).
   max_normal_force_n: 400.0     # upper bound of f_n, N, (0, 5000]. Project, as mpc.
-  force_bias_weight: 0.001      # weight of the MPC forces as the QP's bias, [0, 1e6]. Paper IV
-                                # (forces as a bias); value: project.
+  force_bias_weight: 0.001      # weight of the MPC forces as the QP's bias, (0, 1e6] (> 0 keeps
+                                # the QP strictly convex). Paper IV (forces as a bias); value:
+                                # project.
   friction_coefficient: 0.5     # friction cone in the QP, (0, 2]. Paper II-B.5.
+  wrench_weights: [1.0, 1.0, 1.0, 10.0, 10.0, 10.0]  # QP weights of the wrench error: force
+                                # (x, y, z), torque (x, y, z), each (0, 1e6]. Torque weighs more:
+                                # a foot's lever is 0.2-0.3 m. Project.
+  compensate_disturbance: true  # subtract the momentum observer's external wrench from the
+                                # desired wrench, true or false. Paper II (Focchi 2020).
+  max_compensated_force_n: 150.0   # limit of the compensated external force, N, (0, 5000], so a
+                                   # bad estimate cannot command an arbitrary wrench. Project.
+  max_compensated_torque_nm: 40.0  # limit of the compensated external torque, N m, (0, 1000].
+                                   # Project.
+  torque_limit_fraction: 1.0    # share of each joint's URDF effort limit the WBC may use, (0, 1].
+                                # Project.
+
+balance:  # the WBC's three-leg stance (wbc/balance_modes.h): the CoM moves into the support
+          # triangle of the other three feet, the leg unloads, the foot lifts and is held, then
+          # it is lowered, reloaded and the CoM moves back. The stand holds gait.nominal_height_m
+          # (which must lie in (0.1, 0.7) for it). Paper II-D step 4; values: project.
+  com_margin_m: 0.05              # CoM distance inside the support triangle, m, [0, 0.2].
+  shift_duration_s: 1.0           # CoM shift into (and out of) the triangle, s, (0, 10].
+  unload_duration_s: 0.3          # leg's normal force ramped down to zero, s, (0, 10].
+  lift_height_m: 0.08             # foot raised this far above its lift-off point, m, (0, 0.3].
+  lift_duration_s: 0.5            # time to raise the foot, s, (0, 10].
+  lower_duration_s: 0.6           # time from the hold down to press_depth_m below the lift-off
+                                  # point (contact ends it early), s, (0, 10].
+  press_depth_m: 0.02             # how far below the lift-off point the descent aims, m, [0, 0.1].
+  reload_duration_s: 0.12         # time to press the put-down foot to reload_force_n, s, (0, 10].
+  reload_force_n: 60.0            # that press force (about a foot's share of the weight), N,
+                                  # (0, 1000], < wbc.max_normal_force_n.
+  height_change_duration_s: 1.0   # move to the stand height when balancing starts, s, (0, 10].
 
 stand_up:
   duration_s: 2.0   # joint-PD interpolation from the measured to the nominal pose, s, (0, 60].

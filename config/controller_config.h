@@ -66,10 +66,26 @@ struct ProbingConfig {
   double max_leg_extension_m = 0.46;      ///< hip-to-foot distance where descending stops
 };
 
+/// Noise figures (standard deviations) of the base state Kalman filter
+/// (estimation/base_state_estimator.h), section estimation.base_state. Project values for the
+/// Aliengo's IMU and encoders at 250 Hz; each > 0.
+struct BaseStateFilterConfig {
+  double accel_noise_mps2 = 0.2;                  ///< IMU specific force, per axis, m/s^2
+  double stance_foot_noise_m_per_sqrt_s = 0.002;  ///< stance foot random walk (slip)
+  double swing_foot_noise_m_per_sqrt_s = 1.0;     ///< swing foot random walk
+  double kinematics_noise_m = 0.003;              ///< foot position from kinematics, m
+  double stance_velocity_noise_mps = 0.05;        ///< no-slip constraint of a stance foot, m/s
+  double swing_velocity_noise_mps = 1e3;  ///< a swing foot's velocity carries no information
+  double initial_position_sigma_m = 0.01;
+  double initial_velocity_sigma_mps = 0.05;
+  double max_dt_s = 0.05;  ///< a longer gap between samples is treated as this, s
+};
+
 struct EstimationConfig {
   double contact_force_threshold_n = 30.0;  ///< normal force that counts as contact
   int contact_samples = 3;                  ///< successive samples over the threshold
   double momentum_observer_gain = 50.0;     ///< 1/s
+  BaseStateFilterConfig base_state;
 };
 
 struct WbcConfig {
@@ -81,8 +97,31 @@ struct WbcConfig {
   std::array<double, 3> kd_swing{};    ///< N s/m
   double min_normal_force_n = 5.0;     ///< lower bound of f_n in the force-distribution QP
   double max_normal_force_n = 400.0;   ///< upper bound of f_n
-  double force_bias_weight = 1e-3;     ///< weight of the MPC reference forces as the QP's bias
+  double force_bias_weight = 1e-3;     ///< weight of the MPC reference forces as the QP's bias, > 0
   double friction_coefficient = 0.5;
+  /// Weights S of the wrench error in the QP: force (x, y, z), torque (x, y, z); each > 0.
+  std::array<double, 6> wrench_weights{1.0, 1.0, 1.0, 10.0, 10.0, 10.0};
+  /// Subtract the momentum observer's external wrench from the desired wrench.
+  bool compensate_disturbance = true;
+  /// Magnitude limits of the compensated external force (N) and torque (N m), > 0.
+  double max_compensated_force_n = 150.0;
+  double max_compensated_torque_nm = 40.0;
+  double torque_limit_fraction = 1.0;  ///< share of each joint's URDF effort used, (0, 1]
+};
+
+/// The WBC's balance modes (wbc/balance_modes.h), section `balance`: the three-leg stance with
+/// one foot lifted. The stand height is gait.nominal_height_m.
+struct BalanceConfig {
+  double com_margin_m = 0.05;        ///< CoM distance inside the support triangle, m, >= 0
+  double shift_duration_s = 1.0;     ///< CoM shift into / out of the triangle, s, > 0
+  double unload_duration_s = 0.3;    ///< leg's normal force ramped to zero, s, > 0
+  double lift_height_m = 0.08;       ///< foot raised this far above its lift-off point, m, > 0
+  double lift_duration_s = 0.5;      ///< s, > 0
+  double lower_duration_s = 0.6;     ///< from the hold down to press_depth_m below lift-off, > 0
+  double press_depth_m = 0.02;       ///< how far below the lift-off point the descent aims, >= 0
+  double reload_duration_s = 0.12;   ///< s, > 0
+  double reload_force_n = 60.0;      ///< press force of the put-down foot, N, > 0
+  double height_change_duration_s = 1.0;  ///< stand height transition when balancing starts, > 0
 };
 
 struct StandUpConfig {
@@ -108,6 +147,7 @@ struct ControllerConfig {
   ProbingConfig probing;
   EstimationConfig estimation;
   WbcConfig wbc;
+  BalanceConfig balance;
   StandUpConfig stand_up;
 };
 

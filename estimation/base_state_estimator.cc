@@ -24,7 +24,7 @@ void Require(double value, const char* field) {
 
 }  // namespace
 
-void Validate(const BaseStateEstimatorSettings& s) {
+void Validate(const config::BaseStateFilterConfig& s) {
   Require(s.accel_noise_mps2, "accel_noise_mps2");
   Require(s.stance_foot_noise_m_per_sqrt_s, "stance_foot_noise_m_per_sqrt_s");
   Require(s.swing_foot_noise_m_per_sqrt_s, "swing_foot_noise_m_per_sqrt_s");
@@ -37,7 +37,7 @@ void Validate(const BaseStateEstimatorSettings& s) {
 }
 
 BaseStateEstimator::BaseStateEstimator(const model::RobotModel& model,
-                                       const BaseStateEstimatorSettings& settings)
+                                       const config::BaseStateFilterConfig& settings)
     : model_(&model), settings_(settings) {
   Validate(settings_);
 }

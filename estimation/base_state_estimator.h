@@ -19,27 +19,17 @@
 
 #include <Eigen/Core>
 
+#include "config/controller_config.h"
 #include "estimation/leg_vectors.h"
 #include "model/robot_model.h"
 
 namespace surefoot::estimation {
 
-/// Noise figures of the filter (standard deviations): a value. Defaults: project values for the
-/// Aliengo's IMU and encoders at 250 Hz.
-struct BaseStateEstimatorSettings {
-  double accel_noise_mps2 = 0.2;          ///< IMU specific force, per axis, > 0
-  double stance_foot_noise_m_per_sqrt_s = 0.002;  ///< stance foot random walk (slip), > 0
-  double swing_foot_noise_m_per_sqrt_s = 1.0;     ///< swing foot random walk, > 0
-  double kinematics_noise_m = 0.003;      ///< foot position from kinematics, > 0
-  double stance_velocity_noise_mps = 0.05;  ///< no-slip constraint of a stance foot, > 0
-  double swing_velocity_noise_mps = 1e3;    ///< (a swing foot's velocity carries no information)
-  double initial_position_sigma_m = 0.01;   ///< > 0
-  double initial_velocity_sigma_mps = 0.05; ///< > 0
-  double max_dt_s = 0.05;  ///< a longer gap between samples is treated as this, s, > 0
-};
-
-/// Throws std::invalid_argument naming the field and value of an out-of-range figure.
-void Validate(const BaseStateEstimatorSettings& settings);
+/// The filter's noise figures (standard deviations) are config::BaseStateFilterConfig, section
+/// estimation.base_state of config/controller.yaml.
+/// Throws std::invalid_argument naming the field and value of an out-of-range figure (each must
+/// be finite and > 0; the loader refuses such files first, with file and line).
+void Validate(const config::BaseStateFilterConfig& settings);
 
 /// What the estimator outputs: a value.
 struct BaseState {
@@ -60,7 +50,8 @@ class BaseStateEstimator {
   using StateMatrix = Eigen::Matrix<double, kStates, kStates>;
 
   /// Validates `settings` (throws std::invalid_argument). `model` must outlive the estimator.
-  BaseStateEstimator(const model::RobotModel& model, const BaseStateEstimatorSettings& settings = {});
+  BaseStateEstimator(const model::RobotModel& model,
+                     const config::BaseStateFilterConfig& settings = {});
 
   /// Starts at base position p_WB with zero velocity, orientation R_WB, joints q (feet from
   /// kinematics). Real-time safe.
@@ -75,13 +66,13 @@ class BaseStateEstimator {
 
   const BaseState& state() const { return state_; }
   const StateMatrix& covariance() const { return P_; }
-  const BaseStateEstimatorSettings& settings() const { return settings_; }
+  const config::BaseStateFilterConfig& settings() const { return settings_; }
 
  private:
   void Publish(const model::Matrix3& R_WB, const model::Vector3& w_B, const model::Vector12& qd);
 
   const model::RobotModel* model_;
-  BaseStateEstimatorSettings settings_;
+  config::BaseStateFilterConfig settings_;
   StateVector x_ = StateVector::Zero();
   StateMatrix P_ = StateMatrix::Identity();
   BaseState state_;

@@ -11,8 +11,8 @@
 namespace surefoot::estimation {
 
 Estimator::Estimator(const model::RobotModel& model, const config::EstimationConfig& config,
-                     const BaseStateEstimatorSettings& settings, const model::Vector3& g_W)
-    : model_(model), g_W_(g_W), data_(model), detector_(config), filter_(model, settings),
+                     const model::Vector3& g_W)
+    : model_(model), g_W_(g_W), data_(model), detector_(config), filter_(model, config.base_state),
       observer_(config.momentum_observer_gain) {}
 
 bool Estimator::ReadMeasurement(const hal::RobotState& state) {

@@ -54,10 +54,9 @@ struct EstimatedState {
 /// The estimation step: an identity (non-copyable; it holds a reference to the model).
 class Estimator {
  public:
-  /// Throws std::invalid_argument for an out-of-range figure of `config` or `settings`, naming
-  /// it. `model` must outlive the Estimator.
+  /// Throws std::invalid_argument for an out-of-range figure of `config` (the base state
+  /// filter's included), naming it. `model` must outlive the Estimator.
   Estimator(const model::RobotModel& model, const config::EstimationConfig& config,
-            const BaseStateEstimatorSettings& settings = {},
             const model::Vector3& g_W = model::kGravity_W);
   Estimator(const Estimator&) = delete;
   Estimator& operator=(const Estimator&) = delete;

@@ -38,10 +38,12 @@ if(TARGET surefoot_hal_can)
   surefoot_add_library(sim_can SOURCES can_emulator.cc DEPS surefoot::sim surefoot::hal_can)
 endif()
 
-# surefoot-sim: headless scenario runs with the daemon's controller in lock-step; emulate.
+# surefoot-sim: headless scenario runs with the daemon's controller or the WBC in lock-step;
+# emulate.
 add_executable(surefoot_sim_main surefoot_sim_main.cc)
 set_target_properties(surefoot_sim_main PROPERTIES OUTPUT_NAME surefoot-sim)
-target_link_libraries(surefoot_sim_main PRIVATE surefoot::sim surefoot::sim_daemon)
+target_link_libraries(surefoot_sim_main PRIVATE surefoot::sim surefoot::sim_daemon
+  surefoot::wbc_controller)
 surefoot_target_defaults(surefoot_sim_main)
 if(TARGET surefoot_sim_can)
   target_link_libraries(surefoot_sim_main PRIVATE surefoot::sim_can)

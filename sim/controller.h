@@ -13,6 +13,18 @@
 
 namespace surefoot::sim {
 
+/// What a controller says it is doing, for the run's metrics (the runner judges it with the
+/// ground truth): a value. A controller without a balance mode reports the defaults.
+struct ControllerActivity {
+  bool balancing = false;  ///< a balance controller (the WBC) holds the robot
+  /// Balancing on four feet with the stand height reached (not in a three-leg stance).
+  bool standing = false;
+  double stand_height_m = 0.0;  ///< trunk origin above the ground the stand holds, m
+  int lifted_leg = -1;          ///< leg of a three-leg stance in progress (0..3), -1 if none
+  bool foot_up = false;         ///< that leg's foot is planned off the ground
+  bool foot_held = false;       ///< ... and held up (between lift and put-down)
+};
+
 /// A controller in lock-step with the simulator: an identity (non-copyable).
 class Controller {
  public:
@@ -33,6 +45,9 @@ class Controller {
   /// Ground truth before the coming Step, only when the run asks for it (`--truth-to-controller`,
   /// for debugging a controller against a perfect estimate); never otherwise. Default: ignored.
   virtual void ObserveGroundTruth(const RobotTruth& /*truth*/) {}
+
+  /// What it is doing after the last Step. Default: nothing to report.
+  virtual ControllerActivity activity() const { return {}; }
 
   /// Short name, as on the command line ("stand").
   virtual std::string_view name() const = 0;

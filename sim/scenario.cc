@@ -180,6 +180,29 @@ TerrainSpec ReadTerrain(const YamlMap& t, double friction) {
   return spec;
 }
 
+constexpr std::size_t kMaxFootLifts = 64;
+
+std::vector<FootLift> ReadFootLifts(const YamlMap& root, double duration_s) {
+  std::vector<FootLift> lifts;
+  if (!root.Has("foot_lifts")) return lifts;
+  double previous_start = 0.0;
+  for (const YamlMap& m : root.GetMapList("foot_lifts", 1, kMaxFootLifts)) {
+    FootLift lift;
+    lift.leg = m.GetEnum<int>("leg", {{"FR", 0}, {"FL", 1}, {"RR", 2}, {"RL", 3}});
+    const double start = m.GetDouble("start", {.min = 0.0, .max = duration_s, .max_exclusive = true});
+    if (start < previous_start) {
+      m.Fail("start", "before the previous lift's start", Num(start),
+             ">= " + Num(previous_start) + " (lifts in order)");
+    }
+    previous_start = start;
+    const double hold = m.GetDouble("hold", {.min = 0.0, .max = 3600.0, .min_exclusive = true});
+    lift.start = std::chrono::nanoseconds(std::llround(start * 1e9));
+    lift.hold = std::chrono::nanoseconds(std::llround(hold * 1e9));
+    lifts.push_back(lift);
+  }
+  return lifts;
+}
+
 Scenario ReadScenario(const YamlMap& root) {
   Scenario s;
   s.name = root.GetString("name");
@@ -195,6 +218,7 @@ Scenario ReadScenario(const YamlMap& root) {
   const double friction = root.GetDouble("friction", {0.0, 5.0});
   s.elevation_map = ReadElevationMap(root.GetMap("elevation_map"));
   s.terrain = ReadTerrain(root.GetMap("terrain"), friction);
+  s.foot_lifts = ReadFootLifts(root, duration);
   root.Finish();
   return s;
 }

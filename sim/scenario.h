@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "sim/elevation_map_settings.h"
 #include "sim/terrain_spec.h"
@@ -30,6 +31,15 @@ struct StartPose {
   double yaw = 0.0;  ///< rad, 0 = facing +x (along the course)
 };
 
+/// One request for the WBC's three-leg stance (`surefoot-sim run --controller wbc`; the daemon
+/// controller refuses a scenario that has any): lift the foot of `leg`, hold it up, put it down.
+struct FootLift {
+  int leg = 0;                          ///< 0..3 (FR, FL, RR, RL)
+  std::chrono::nanoseconds start{0};    ///< simulated time of the request (later if the WBC
+                                        ///< is not standing yet, or still busy with the last)
+  std::chrono::nanoseconds hold{0};     ///< time the foot is held up before it is put down
+};
+
 /// One scenario: a value.
 struct Scenario {
   std::string name;                          ///< for logs and metrics
@@ -40,6 +50,9 @@ struct Scenario {
   StartPose start;
   ElevationMapSettings elevation_map;
   TerrainSpec terrain;                       ///< includes the surfaces' friction
+  /// Optional key `foot_lifts`: in order of start (non-decreasing), each before the run's end;
+  /// empty when absent.
+  std::vector<FootLift> foot_lifts;
 };
 
 /// Reads and validates a scenario file. Throws config::ConfigError (a std::runtime_error) with

@@ -81,11 +81,97 @@ std::string JsonNumber(double value) {
 
 double TiltOf(const model::Matrix3& R_WB) { return std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0)); }
 
+// Signed distance (m) of p from the boundary of the triangle a, b, c in the horizontal plane:
+// positive inside (distance to the nearest edge line), negative outside.
+double SupportMargin(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                     const Eigen::Vector2d& p) {
+  const auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+    return u.x() * v.y() - u.y() * v.x();
+  };
+  const double orientation = cross(b - a, c - a) >= 0.0 ? 1.0 : -1.0;
+  double margin = std::numeric_limits<double>::infinity();
+  const std::array<Eigen::Vector2d, 3> corners{a, b, c};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Eigen::Vector2d& from = corners[i];
+    const Eigen::Vector2d edge = corners[(i + 1) % 3] - from;
+    const double length = edge.norm();
+    if (length < 1e-9) return -std::numeric_limits<double>::infinity();
+    margin = std::min(margin, orientation * cross(edge, p - from) / length);
+  }
+  return margin;
+}
+
+// Records what a balance controller does, judged with the ground truth.
+class BalanceRecorder {
+ public:
+  BalanceRecorder(const model::RobotModel& model, const Terrain& terrain, double cycle_s)
+      : model_(model), terrain_(terrain), data_(model), cycle_s_(cycle_s) {}
+
+  void Record(const ControllerActivity& a, const RobotTruth& truth, double time_s,
+              BalanceMetrics* m) {
+    if (a.balancing) {
+      if (m->start_s < 0.0) m->start_s = time_s;
+      m->balancing_s += cycle_s_;
+    }
+    const model::Vector3& p_WB = truth.X_WB.translation();
+    if (a.standing) {
+      const double error = p_WB.z() - terrain_.NominalHeightAt(p_WB.x(), p_WB.y()) -
+                           a.stand_height_m;
+      m->stand_height_m = a.stand_height_m;
+      m->standing_s += cycle_s_;
+      squared_error_sum_ += error * error;
+      ++standing_cycles_;
+      m->stand_height_rms_error_m = std::sqrt(squared_error_sum_ / static_cast<double>(standing_cycles_));
+      m->stand_height_max_error_m = std::max(m->stand_height_max_error_m, std::abs(error));
+    }
+    if (a.lifted_leg < 0 || a.lifted_leg >= model::kNumLegs) {
+      if (in_lift_) m->foot_lifts.back().completed = a.balancing;
+      in_lift_ = false;
+      return;
+    }
+    if (!in_lift_ || m->foot_lifts.back().leg != a.lifted_leg) {
+      FootLiftRecord record;
+      record.leg = a.lifted_leg;
+      record.start_s = time_s;
+      m->foot_lifts.push_back(record);
+      in_lift_ = true;
+    }
+    FootLiftRecord& record = m->foot_lifts.back();
+    if (!a.foot_up) return;
+    record.up_s += cycle_s_;
+    if (a.foot_held) record.held_s += cycle_s_;
+    const auto k = static_cast<std::size_t>(a.lifted_leg);
+    const model::Vector3& p_foot = truth.p_WF[k];
+    record.max_clearance_m =
+        std::max(record.max_clearance_m, p_foot.z() - terrain_.NominalHeightAt(p_foot.x(), p_foot.y()) -
+                                             model_.foot_radius());
+    std::array<Eigen::Vector2d, 3> others;
+    std::size_t corner = 0;
+    for (std::size_t leg = 0; leg < model::kNumLegs; ++leg) {
+      if (leg != k) others[corner++] = truth.p_WF[leg].head<2>();
+    }
+    model::Configuration config{truth.X_WB, truth.q};
+    model::CalcForwardKinematics(model_, config, &data_);
+    const Eigen::Vector2d com = model::CalcCenterOfMass(model_, &data_).head<2>();
+    record.min_com_margin_m =
+        std::min(record.min_com_margin_m, SupportMargin(others[0], others[1], others[2], com));
+  }
+
+ private:
+  const model::RobotModel& model_;
+  const Terrain& terrain_;
+  model::RobotData data_;
+  double cycle_s_;
+  double squared_error_sum_ = 0.0;
+  long standing_cycles_ = 0;
+  bool in_lift_ = false;
+};
+
 }  // namespace
 
 std::string UsageText() {
   return "usage: surefoot-sim run SCENARIO [--seed N] [--out DIR] [--duration S]\n"
-         "                        [--controller daemon] [--config DIR] [--telemetry-hz F]\n"
+         "                        [--controller daemon|wbc] [--config DIR] [--telemetry-hz F]\n"
          "                        [--truth-to-controller] [--quiet]\n"
          "       surefoot-sim --help\n"
          "\n"
@@ -97,7 +183,10 @@ std::string UsageText() {
          "  --out DIR             output folder, created if missing (default out/run)\n"
          "  --duration S          simulated seconds at most (default: the scenario's)\n"
          "  --controller NAME     daemon: surefootd's controller assembly in lock-step (staged\n"
-         "                        stand-up with gravity feed-forward, then hold; default)\n"
+         "                        stand-up with gravity feed-forward, then hold; default);\n"
+         "                        wbc: stand-up, then the whole-body controller's stand and the\n"
+         "                        scenario's foot_lifts (three-leg stance); metrics.json then has\n"
+         "                        a \"balance\" record\n"
          "  --config DIR          folder with robot.yaml, controller.yaml, sim.yaml (default "
          "config)\n"
          "  --telemetry-hz F      telemetry rows per simulated second, at most one per control\n"
@@ -137,8 +226,8 @@ RunOptions ParseRunArguments(const std::vector<std::string>& args) {
       options.duration_s = ParsePositive(flag, NeedValue(args, &i, flag, inline_value));
     } else if (flag == "--controller") {
       options.controller = NeedValue(args, &i, flag, inline_value);
-      if (options.controller != "daemon") {
-        throw UsageError("--controller " + options.controller + ": unknown (allowed: daemon)");
+      if (options.controller != "daemon" && options.controller != "wbc") {
+        throw UsageError("--controller " + options.controller + ": unknown (allowed: daemon, wbc)");
       }
     } else if (flag == "--config") {
       options.config_dir = NeedValue(args, &i, flag, inline_value);
@@ -222,7 +311,29 @@ void WriteMetricsJson(const RunMetrics& m, const std::filesystem::path& path) {
   json << "],\n";
   json << "  \"moved_rocks\": " << m.moved_rocks << ",\n";
   json << "  \"max_rock_displacement_m\": " << JsonNumber(m.max_rock_displacement_m) << ",\n";
-  json << "  \"telemetry_rows\": " << m.telemetry_rows << "\n";
+  json << "  \"telemetry_rows\": " << m.telemetry_rows << ",\n";
+  const BalanceMetrics& b = m.balance;
+  json << "  \"balance\": {\n";
+  json << "    \"start_s\": " << (b.start_s >= 0.0 ? JsonNumber(b.start_s) : "null") << ",\n";
+  json << "    \"balancing_s\": " << JsonNumber(b.balancing_s) << ",\n";
+  json << "    \"standing_s\": " << JsonNumber(b.standing_s) << ",\n";
+  json << "    \"stand_height_m\": " << JsonNumber(b.stand_height_m) << ",\n";
+  json << "    \"stand_height_rms_error_m\": " << JsonNumber(b.stand_height_rms_error_m) << ",\n";
+  json << "    \"stand_height_max_error_m\": " << JsonNumber(b.stand_height_max_error_m) << ",\n";
+  json << "    \"foot_lifts_requested\": " << b.foot_lifts_requested << ",\n";
+  json << "    \"foot_lifts\": [";
+  for (std::size_t i = 0; i < b.foot_lifts.size(); ++i) {
+    const FootLiftRecord& r = b.foot_lifts[i];
+    json << (i ? ",\n      " : "\n      ") << "{\"leg\": "
+         << JsonString(std::string(model::LegName(r.leg))) << ", \"start_s\": "
+         << JsonNumber(r.start_s) << ", \"up_s\": " << JsonNumber(r.up_s)
+         << ", \"held_s\": " << JsonNumber(r.held_s)
+         << ", \"min_com_margin_m\": " << JsonNumber(r.min_com_margin_m)
+         << ", \"max_clearance_m\": " << JsonNumber(r.max_clearance_m)
+         << ", \"completed\": " << (r.completed ? "true" : "false") << "}";
+  }
+  json << (b.foot_lifts.empty() ? "]\n" : "\n    ]\n");
+  json << "  }\n";
   json << "}\n";
   std::ofstream out(path, std::ios::out | std::ios::trunc | std::ios::binary);
   out << json.str();
@@ -250,8 +361,9 @@ RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_
 
   const model::Vector12 q_stance(robot_config.nominal_stance.data());
   Simulation sim(model, config, scenario.terrain, scenario.start, q_stance, metrics.seed);
-  const std::unique_ptr<Controller> made = make_controller(
-      ControllerContext{model, robot_config, controller_config, config.world.gravity_mps2});
+  const std::unique_ptr<Controller> made =
+      make_controller(ControllerContext{model, robot_config, controller_config,
+                                        config.world.gravity_mps2, options.controller, scenario});
   Controller& controller = *made;
 
   // Lock-step: a whole number of physics steps per control cycle.
@@ -292,6 +404,8 @@ RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_
   bool was_fallen = false;
   const Clock::time_point wall_start = Clock::now();
   const double fall_tilt = config.evaluation.fall_max_tilt_deg * std::numbers::pi / 180.0;
+  BalanceRecorder balance(model, terrain, 1.0 / control_rate_hz);
+  metrics.balance.foot_lifts_requested = static_cast<int>(scenario.foot_lifts.size());
 
   Outcome outcome = Outcome::kTimeOut;
   for (long cycle = 0; cycle < cycles; ++cycle) {
@@ -322,6 +436,7 @@ RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_
       trapped[k] = under;
     }
     terrain.CalcTruth(&terrain_truth);
+    balance.Record(controller.activity(), truth, time_s, &metrics.balance);
 
     const bool fallen = height < config.evaluation.fall_min_height_m || tilt > fall_tilt;
     // A fall counts once, until the robot is up again.
@@ -433,6 +548,22 @@ int RunCommandLine(const std::vector<std::string>& args, const ControllerFactory
                 metrics.tilted_planks.size(), metrics.broken_blocks.size(),
                 (options.out_dir / "metrics.json").string().c_str());
   out << summary;
+  const BalanceMetrics& b = metrics.balance;
+  if (b.start_s >= 0.0) {
+    int completed = 0;
+    double min_margin = std::numeric_limits<double>::infinity();
+    for (const FootLiftRecord& r : b.foot_lifts) {
+      completed += r.completed ? 1 : 0;
+      min_margin = std::min(min_margin, r.min_com_margin_m);
+    }
+    std::snprintf(summary, sizeof(summary),
+                  "balance: from %.3f s, stand height error rms %.2f mm max %.2f mm over %.1f s; "
+                  "foot lifts %d of %d completed, smallest CoM margin %.1f mm\n",
+                  b.start_s, 1e3 * b.stand_height_rms_error_m, 1e3 * b.stand_height_max_error_m,
+                  b.standing_s, completed, b.foot_lifts_requested,
+                  std::isfinite(min_margin) ? 1e3 * min_margin : 0.0);
+    out << summary;
+  }
   return metrics.outcome == Outcome::kInterrupted ? 130 : 0;
 }
 

@@ -6,14 +6,17 @@
 /// DIR/telemetry.csv (sim/telemetry.h). Runs are deterministic: the same scenario, seed and
 /// configuration give byte-identical telemetry.
 ///
-/// Ground truth is used to judge the run (falls, trapped feet, distance) and for telemetry; the
-/// controller sees only hal::RobotState unless `--truth-to-controller` is given.
+/// Ground truth is used to judge the run (falls, trapped feet, distance; for a balance controller
+/// such as `--controller wbc`, the stand height error and, while a foot is lifted, the true CoM's
+/// margin inside the support triangle, from what Controller::activity says it is doing) and for
+/// telemetry; the controller sees only hal::RobotState unless `--truth-to-controller` is given.
 
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -34,7 +37,7 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;            ///< the scenario's default seed if empty
   std::filesystem::path out_dir = "out/run";    ///< created if missing
   std::optional<double> duration_s;             ///< the scenario's duration if empty; > 0
-  std::string controller = "daemon";            ///< the daemon's controller assembly (the only one)
+  std::string controller = "daemon";            ///< "daemon" (surefootd's assembly) or "wbc"
   std::filesystem::path config_dir = "config";  ///< robot.yaml, controller.yaml, sim.yaml
   double telemetry_rate_hz = 50.0;              ///< rows per simulated second, > 0; at most one
                                                 ///< row per control cycle
@@ -42,15 +45,20 @@ struct RunOptions {
   bool quiet = false;                           ///< no progress lines
 };
 
-/// What a controller is built from: the run's model and configuration.
+struct Scenario;
+
+/// What a controller is built from: the run's model, configuration and scenario.
 struct ControllerContext {
   const model::RobotModel& model;
   const config::RobotConfig& robot;
   const config::ControllerConfig& controller;
   double gravity_mps2;
+  const std::string& name;    ///< RunOptions::controller ("daemon" or "wbc")
+  const Scenario& scenario;   ///< e.g. its foot_lifts, for the WBC
 };
-/// Builds the run's controller. The sim library has none of its own: surefoot-sim passes the
-/// daemon's (sim/daemon_controller.h, library surefoot::sim_daemon).
+/// Builds the run's controller. The sim library has none of its own: surefoot-sim passes one
+/// that builds the daemon's (sim/daemon_controller.h, library surefoot::sim_daemon) or the WBC
+/// (wbc/wbc_controller.h) by `name`.
 using ControllerFactory = std::function<std::unique_ptr<Controller>(const ControllerContext&)>;
 
 /// Bad command-line arguments (exit code 2); what() says which and why.
@@ -73,6 +81,32 @@ const char* ToString(Outcome outcome);
 struct TrappedFoot {
   int leg = 0;
   double time_s = 0.0;
+};
+
+/// One three-leg stance as the runner saw it (Controller::activity, judged with the ground truth).
+struct FootLiftRecord {
+  int leg = 0;
+  double start_s = -1.0;  ///< when the sequence began (CoM shift)
+  double up_s = 0.0;      ///< time the foot was planned off the ground (lift, hold, lower)
+  double held_s = 0.0;    ///< time it was held up
+  /// Smallest margin of the true CoM inside the triangle of the other three true feet, while
+  /// the foot was up (m; negative: outside).
+  double min_com_margin_m = std::numeric_limits<double>::infinity();
+  double max_clearance_m = 0.0;  ///< highest true foot centre above the terrain, less the radius
+  bool completed = false;        ///< put down and back in the four-leg stand
+};
+
+/// What a balance controller did (from Controller::activity): a value.
+struct BalanceMetrics {
+  double start_s = -1.0;  ///< first cycle balancing, -1 if never
+  double balancing_s = 0.0;
+  /// True trunk height above the terrain against the stand height, over the cycles `standing`.
+  double standing_s = 0.0;
+  double stand_height_m = 0.0;
+  double stand_height_rms_error_m = 0.0;
+  double stand_height_max_error_m = 0.0;
+  int foot_lifts_requested = 0;  ///< the scenario's foot_lifts
+  std::vector<FootLiftRecord> foot_lifts;
 };
 
 /// The result of a run, as written to metrics.json: a value.
@@ -100,6 +134,7 @@ struct RunMetrics {
   int moved_rocks = 0;  ///< rocks displaced more than 2 cm
   double max_rock_displacement_m = 0.0;
   int telemetry_rows = 0;
+  BalanceMetrics balance;
 };
 
 /// Writes `metrics` as JSON to `path`. Throws std::runtime_error naming the path on failure.

@@ -1,4 +1,4 @@
-// surefoot-sim: headless scenario runs with the daemon's controller in lock-step
+// surefoot-sim: headless scenario runs with the daemon's controller or the WBC in lock-step
 // (sim/scenario_runner.h), and the motor-bus emulator (sim/can_emulator.h) for surefootd --hal can.
 // SIGINT (Ctrl-C) and SIGTERM end either cleanly: a run stops at the next control cycle and writes
 // what was recorded; the emulator prints its counters and exits 0. SIGUSR1 toggles the emulator's
@@ -8,11 +8,15 @@
 #include <csignal>
 #include <exception>
 #include <iostream>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "sim/daemon_controller.h"
+#include "sim/scenario.h"
 #include "sim/scenario_runner.h"
+#include "wbc/wbc_controller.h"
 #if SUREFOOT_HAVE_SIM_CAN
 #include "sim/can_emulator.h"
 #endif
@@ -71,6 +75,17 @@ int Emulate(const std::vector<std::string>& args) {
 }
 #endif
 
+// --controller daemon|wbc (ParseRunArguments has refused any other name).
+std::unique_ptr<surefoot::sim::Controller> MakeController(
+    const surefoot::sim::ControllerContext& context) {
+  if (context.name == "wbc") return surefoot::wbc::MakeWbcController(context);
+  if (!context.scenario.foot_lifts.empty()) {
+    throw std::invalid_argument("scenario " + context.scenario.name +
+                                " has foot_lifts, which only --controller wbc performs");
+  }
+  return surefoot::sim::MakeDaemonController(context);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -86,6 +101,5 @@ int main(int argc, char** argv) {
     return 2;
 #endif
   }
-  return surefoot::sim::RunCommandLine(args, surefoot::sim::MakeDaemonController, std::cout,
-                                       std::cerr, &g_stop);
+  return surefoot::sim::RunCommandLine(args, MakeController, std::cout, std::cerr, &g_stop);
 }

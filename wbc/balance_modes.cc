@@ -69,13 +69,7 @@ std::string_view ToString(LiftPhase phase) {
   return "unknown";
 }
 
-void Validate(const BalanceSettings& s) {
-  if (!(s.stand_height_m > 0.1 && s.stand_height_m < 0.7)) {
-    std::ostringstream message;
-    message << "balance modes: stand_height_m = " << s.stand_height_m
-            << " is out of range (allowed (0.1, 0.7))";
-    throw std::invalid_argument(message.str());
-  }
+void Validate(const config::BalanceConfig& s) {
   if (!(std::isfinite(s.com_margin_m) && s.com_margin_m >= 0.0)) {
     std::ostringstream message;
     message << "balance modes: com_margin_m = " << s.com_margin_m << " is out of range (allowed >= 0)";
@@ -96,8 +90,15 @@ void Validate(const BalanceSettings& s) {
   RequirePositive(s.height_change_duration_s, "height_change_duration_s");
 }
 
-BalanceModes::BalanceModes(const model::RobotModel& model, const BalanceSettings& settings)
-    : model_(&model), settings_(settings) {
+BalanceModes::BalanceModes(const model::RobotModel& model, const config::BalanceConfig& settings,
+                           double stand_height_m)
+    : model_(&model), settings_(settings), stand_height_m_(stand_height_m) {
+  if (!(stand_height_m_ > 0.1 && stand_height_m_ < 0.7)) {
+    std::ostringstream message;
+    message << "balance modes: stand_height_m = " << stand_height_m_
+            << " is out of range (allowed (0.1, 0.7))";
+    throw std::invalid_argument(message.str());
+  }
   Validate(settings_);
 }
 
@@ -163,12 +164,12 @@ void BalanceModes::RequestStand() {
 void BalanceModes::UpdateStand(const estimation::EstimatedState& state) {
   const Blend b = CalcBlend(std::chrono::duration<double>(state.stamp - stand_start_).count(),
                             settings_.height_change_duration_s);
-  const double height = start_height_ + b.s * (settings_.stand_height_m - start_height_);
+  const double height = start_height_ + b.s * (stand_height_m_ - start_height_);
   WbcReference& r = stand_;
   r = WbcReference{};
   r.p_WB = model::Vector3(stand_xy_.x(), stand_xy_.y(), GroundHeight(state) + height);
-  r.v_WB.z() = b.ds_dt * (settings_.stand_height_m - start_height_);
-  r.a_WB.z() = b.d2s_dt2 * (settings_.stand_height_m - start_height_);
+  r.v_WB.z() = b.ds_dt * (stand_height_m_ - start_height_);
+  r.a_WB.z() = b.d2s_dt2 * (stand_height_m_ - start_height_);
   r.R_WB = YawRotation(stand_yaw_);
   for (int leg = 0; leg < model::kNumLegs; ++leg) r.p_WF[static_cast<std::size_t>(leg)] = state.p_WF[static_cast<std::size_t>(leg)];
   reference_ = r;
@@ -259,7 +260,7 @@ void BalanceModes::UpdateThreeLeg(const estimation::EstimatedState& state, const
   r.p_WB.head<2>() = shift_from_ + shift.s * d;
   r.v_WB.head<2>() = shift.ds_dt * d;
   r.a_WB.head<2>() = shift.d2s_dt2 * d;
-  r.p_WB.z() = GroundHeight(state) + settings_.stand_height_m;
+  r.p_WB.z() = GroundHeight(state) + stand_height_m_;
   for (int leg = 0; leg < model::kNumLegs; ++leg) r.p_WF[static_cast<std::size_t>(leg)] = state.p_WF[static_cast<std::size_t>(leg)];
 
   const bool swing = phase_ == LiftPhase::kLift || phase_ == LiftPhase::kHold || phase_ == LiftPhase::kLower;

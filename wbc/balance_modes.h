@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "config/controller_config.h"
 #include "estimation/estimator.h"
 #include "model/robot_model.h"
 #include "wbc/whole_body_controller.h"
@@ -39,31 +40,18 @@ enum class LiftPhase : std::uint8_t {
 std::string_view ToString(WbcMode mode);
 std::string_view ToString(LiftPhase phase);
 
-/// Figures of the modes (project values): a value. Validate() says what is out of range.
-struct BalanceSettings {
-  double stand_height_m = 0.40;      ///< trunk origin above the stance feet's ground, (0.1, 0.7)
-  double com_margin_m = 0.05;        ///< CoM distance inside the support triangle, >= 0
-  double shift_duration_s = 1.0;     ///< CoM shift into / out of the triangle, > 0
-  double unload_duration_s = 0.3;    ///< > 0
-  double lift_height_m = 0.08;       ///< foot raised this far above its lift-off point, > 0
-  double lift_duration_s = 0.5;      ///< > 0
-  double lower_duration_s = 0.6;     ///< from the hold down to `press_depth_m` below lift-off, > 0
-  double press_depth_m = 0.02;       ///< how far below the lift-off point the descent aims, >= 0
-  double reload_duration_s = 0.12;   ///< > 0
-  /// Normal force the put-down foot is pressed with at the end of the reload (about its share of
-  /// the weight), released as the CoM moves back, N, > 0.
-  double reload_force_n = 60.0;
-  double height_change_duration_s = 1.0;  ///< stand height transition at Start, > 0
-};
-
-/// Throws std::invalid_argument naming the field and value of an out-of-range figure.
-void Validate(const BalanceSettings& settings);
+/// The modes' figures are config::BalanceConfig (section balance of config/controller.yaml); the
+/// stand height is gait.nominal_height_m. Throws std::invalid_argument naming the field and value
+/// of an out-of-range figure (the loader refuses such files first, with file and line).
+void Validate(const config::BalanceConfig& settings);
 
 /// The mode logic: a value (copyable, no heap). It reads the model for the foot radius.
 class BalanceModes {
  public:
-  /// Validates `settings` (throws std::invalid_argument). `model` must outlive it.
-  BalanceModes(const model::RobotModel& model, const BalanceSettings& settings = {});
+  /// `stand_height_m`: trunk origin above the stance feet's ground, m, in (0.1, 0.7). Validates
+  /// both (throws std::invalid_argument). `model` must outlive it.
+  BalanceModes(const model::RobotModel& model, const config::BalanceConfig& settings,
+               double stand_height_m);
 
   /// Enters stand from the estimated state: holds the current x, y and yaw, and moves the height
   /// to the stand height over height_change_duration_s.
@@ -94,7 +82,8 @@ class BalanceModes {
   const WbcReference& stand_reference() const { return stand_; }
   /// Stance legs the current reference plans (for the estimator's planned_stance).
   const std::array<bool, model::kNumLegs>& planned_stance() const { return reference_.stance; }
-  const BalanceSettings& settings() const { return settings_; }
+  const config::BalanceConfig& settings() const { return settings_; }
+  double stand_height_m() const { return stand_height_m_; }
 
  private:
   double Elapsed(const estimation::EstimatedState& state) const;
@@ -104,7 +93,8 @@ class BalanceModes {
   void UpdateThreeLeg(const estimation::EstimatedState& state, const WbcOutput& last);
 
   const model::RobotModel* model_;
-  BalanceSettings settings_;
+  config::BalanceConfig settings_;
+  double stand_height_m_;
   WbcMode mode_ = WbcMode::kStand;
   LiftPhase phase_ = LiftPhase::kNone;
   int leg_ = -1;

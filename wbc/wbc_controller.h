@@ -9,12 +9,17 @@
 /// simulator.
 
 #include <chrono>
+#include <cstddef>
+#include <memory>
 #include <string_view>
+#include <vector>
 
 #include "config/controller_config.h"
 #include "estimation/estimator.h"
 #include "model/robot_model.h"
 #include "sim/controller.h"
+#include "sim/scenario.h"
+#include "sim/scenario_runner.h"
 #include "daemon/stand_up_controller.h"
 #include "wbc/balance_modes.h"
 #include "wbc/wbc_rt_controller.h"
@@ -24,10 +29,14 @@ namespace surefoot::wbc {
 
 /// Everything the WbcController is made of: a value.
 struct WbcControllerConfig {
-  config::ControllerConfig controller;  ///< stand_up, estimation and wbc sections are used
-  WbcRtSettings rt;
+  /// stand_up for the stand-up; estimation, wbc, balance and gait.nominal_height_m for the WBC.
+  config::ControllerConfig controller;
   /// Time after the stand-up's interpolation ends before the WBC takes over.
   std::chrono::nanoseconds settle{std::chrono::milliseconds(250)};
+  /// Three-leg stances to perform, in order (a scenario's foot_lifts): each is requested at its
+  /// start (time since Reset) or, if later, once the WBC stands; its foot is put down after
+  /// `hold` in the hold phase.
+  std::vector<sim::FootLift> foot_lifts;
 };
 
 /// Stand-up, then WBC: an identity (non-copyable), as sim::Controller is.
@@ -42,6 +51,9 @@ class WbcController final : public sim::Controller {
   void Step(std::chrono::nanoseconds t, const hal::RobotState& state,
             hal::RobotCommand* command) override;
   std::string_view name() const override { return "wbc"; }
+  sim::ControllerActivity activity() const override;
+  /// Foot lifts of the schedule begun so far.
+  int foot_lifts_started() const { return static_cast<int>(next_lift_); }
 
   /// Whether the WBC has taken over from the stand controller.
   bool wbc_active() const { return rt_.engaged(); }
@@ -57,8 +69,22 @@ class WbcController final : public sim::Controller {
   daemon::JointArray tau_stance_{};
   std::chrono::nanoseconds stand_duration_{0};
   WbcRtController rt_;
+  void RunLiftSchedule(std::chrono::nanoseconds t);
+
   std::chrono::nanoseconds start_{0};
   std::chrono::nanoseconds hand_over_{0};
+  std::chrono::nanoseconds engaged_at_{0};
+  std::chrono::nanoseconds last_t_{0};
+  std::chrono::nanoseconds height_change_{0};
+  std::vector<sim::FootLift> lifts_;
+  std::size_t next_lift_ = 0;  // the next lift to request
+  bool lift_active_ = false;   // lifts_[next_lift_ - 1] is in progress
+  bool holding_ = false;
+  std::chrono::nanoseconds hold_start_{0};
 };
+
+/// The ControllerFactory of `surefoot-sim run --controller wbc`: a WbcController from the run's
+/// controller.yaml with the scenario's foot_lifts.
+std::unique_ptr<sim::Controller> MakeWbcController(const sim::ControllerContext& context);
 
 }  // namespace surefoot::wbc

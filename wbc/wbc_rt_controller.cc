@@ -8,11 +8,10 @@ constexpr std::array<bool, model::kNumLegs> kAllStance{true, true, true, true};
 }  // namespace
 
 WbcRtController::WbcRtController(const model::RobotModel& model,
-                                 const config::ControllerConfig& config,
-                                 const WbcRtSettings& settings)
-    : estimator_(model, config.estimation, settings.filter),
-      wbc_(model, config.wbc, settings.wbc),
-      modes_(model, settings.balance) {}
+                                 const config::ControllerConfig& config)
+    : estimator_(model, config.estimation),
+      wbc_(model, config.wbc),
+      modes_(model, config.balance, config.gait.nominal_height_m) {}
 
 void WbcRtController::Reset(const hal::RobotState& measured) {
   engaged_ = false;

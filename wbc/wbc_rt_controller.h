@@ -17,20 +17,14 @@
 
 namespace surefoot::wbc {
 
-/// Figures beyond config::ControllerConfig (project values): a value.
-struct WbcRtSettings {
-  WbcSettings wbc;
-  BalanceSettings balance;
-  estimation::BaseStateEstimatorSettings filter;
-};
-
 /// Estimation + modes + WBC: an identity (non-copyable; holds a reference to the model).
 class WbcRtController {
  public:
-  /// Uses the estimation and wbc sections of `config`. Throws std::invalid_argument naming an
-  /// out-of-range field. `model` must outlive the controller.
-  WbcRtController(const model::RobotModel& model, const config::ControllerConfig& config,
-                  const WbcRtSettings& settings = {});
+  /// Takes every figure from `config` (config/controller.yaml): the estimation (with its
+  /// base_state filter), wbc and balance sections, and gait.nominal_height_m as the stand height.
+  /// Throws std::invalid_argument naming an out-of-range field. `model` must outlive the
+  /// controller.
+  WbcRtController(const model::RobotModel& model, const config::ControllerConfig& config);
   WbcRtController(const WbcRtController&) = delete;
   WbcRtController& operator=(const WbcRtController&) = delete;
 

@@ -51,21 +51,6 @@ model::Vector3 LimitNorm(const model::Vector3& v, double limit) {
 
 }  // namespace
 
-void Validate(const WbcSettings& settings) {
-  for (double w : settings.wrench_weights) {
-    if (!(std::isfinite(w) && w > 0.0)) Refuse("wrench_weights", w, "> 0");
-  }
-  if (!(std::isfinite(settings.max_compensated_force_n) && settings.max_compensated_force_n > 0.0)) {
-    Refuse("max_compensated_force_n", settings.max_compensated_force_n, "> 0");
-  }
-  if (!(std::isfinite(settings.max_compensated_torque_nm) && settings.max_compensated_torque_nm > 0.0)) {
-    Refuse("max_compensated_torque_nm", settings.max_compensated_torque_nm, "> 0");
-  }
-  if (!(settings.torque_limit_fraction > 0.0 && settings.torque_limit_fraction <= 1.0)) {
-    Refuse("torque_limit_fraction", settings.torque_limit_fraction, "(0, 1]");
-  }
-}
-
 void Validate(const config::WbcConfig& config) {
   RequireGains(config.kp_linear, "wbc.kp_linear");
   RequireGains(config.kd_linear, "wbc.kd_linear");
@@ -87,15 +72,27 @@ void Validate(const config::WbcConfig& config) {
   if (!(std::isfinite(config.friction_coefficient) && config.friction_coefficient > 0.0)) {
     Refuse("wbc.friction_coefficient", config.friction_coefficient, "> 0");
   }
+  for (double w : config.wrench_weights) {
+    if (!(std::isfinite(w) && w > 0.0)) Refuse("wbc.wrench_weights", w, "> 0");
+  }
+  if (!(std::isfinite(config.max_compensated_force_n) && config.max_compensated_force_n > 0.0)) {
+    Refuse("wbc.max_compensated_force_n", config.max_compensated_force_n, "> 0");
+  }
+  if (!(std::isfinite(config.max_compensated_torque_nm) &&
+        config.max_compensated_torque_nm > 0.0)) {
+    Refuse("wbc.max_compensated_torque_nm", config.max_compensated_torque_nm, "> 0");
+  }
+  if (!(config.torque_limit_fraction > 0.0 && config.torque_limit_fraction <= 1.0)) {
+    Refuse("wbc.torque_limit_fraction", config.torque_limit_fraction, "(0, 1]");
+  }
 }
 
 WholeBodyController::WholeBodyController(const model::RobotModel& model,
                                          const config::WbcConfig& config,
-                                         const WbcSettings& settings, const model::Vector3& g_W)
-    : model_(model), config_(config), settings_(settings), g_W_(g_W), mass_(model.total_mass()),
+                                         const model::Vector3& g_W)
+    : model_(model), config_(config), g_W_(g_W), mass_(model.total_mass()),
       data_(model), solver_(kMaxVariables, 0, kMaxInequalities) {
   Validate(config_);
-  Validate(settings_);
   model::Configuration nominal;
   nominal.q = model::NominalStanceJoints();
   model::CalcCentroidalMomentumMatrix(model_, nominal, &data_);
@@ -123,13 +120,13 @@ void WholeBodyController::CalcDesiredWrench(const estimation::EstimatedState& st
   output_.wrench_desired_W = w;
 
   output_.wrench_compensated_W.setZero();
-  if (settings_.compensate_disturbance && state.valid) {
+  if (config_.compensate_disturbance && state.valid) {
     // The observer's torque is about the base origin; the wrench here is about the CoM.
     const model::Vector3 f_ext = state.external.wrench_W.head<3>();
     const model::Vector3 n_ext = state.external.wrench_W.tail<3>() +
                                  (state.base.X_WB.translation() - state.p_WCm).cross(f_ext);
-    output_.wrench_compensated_W.head<3>() = LimitNorm(f_ext, settings_.max_compensated_force_n);
-    output_.wrench_compensated_W.tail<3>() = LimitNorm(n_ext, settings_.max_compensated_torque_nm);
+    output_.wrench_compensated_W.head<3>() = LimitNorm(f_ext, config_.max_compensated_force_n);
+    output_.wrench_compensated_W.tail<3>() = LimitNorm(n_ext, config_.max_compensated_torque_nm);
   }
 }
 
@@ -179,7 +176,7 @@ bool WholeBodyController::DistributeForces(const estimation::EstimatedState& sta
   }
   const model::Vector6 target = output_.wrench_desired_W - output_.wrench_compensated_W;
   Eigen::Matrix<double, 6, 1> S;
-  for (int i = 0; i < 6; ++i) S[i] = settings_.wrench_weights[static_cast<std::size_t>(i)];
+  for (int i = 0; i < 6; ++i) S[i] = config_.wrench_weights[static_cast<std::size_t>(i)];
   // Full fixed-size products (the unused columns of A_ are zero): no dynamic temporaries.
   const Eigen::Matrix<double, 6, 12> SA = S.asDiagonal() * A_;
   H_.noalias() = A_.transpose() * SA;
@@ -255,7 +252,7 @@ const WbcOutput& WholeBodyController::Update(const estimation::EstimatedState& s
       tau_leg.noalias() += J_leg.transpose() * f;
     }
     for (int j = 0; j < model::kJointsPerLeg; ++j) {
-      const double limit = settings_.torque_limit_fraction * model_.joint_limits(first + j).effort;
+      const double limit = config_.torque_limit_fraction * model_.joint_limits(first + j).effort;
       const double clamped = std::clamp(tau_leg[j], -limit, limit);
       if (clamped != tau_leg[j]) ++output_.saturated_joints;
       output_.tau[first + j] = std::isfinite(clamped) ? clamped : 0.0;

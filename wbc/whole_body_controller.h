@@ -35,24 +35,10 @@
 
 namespace surefoot::wbc {
 
-/// Figures of the WBC that config::WbcConfig does not hold (project values): a value.
-struct WbcSettings {
-  /// Weights S of the wrench error in the QP: force (x, y, z) in 1/N^2 units, torque (x, y, z).
-  /// Torque errors weigh more since a foot's lever is about 0.2-0.3 m. Each > 0.
-  std::array<double, 6> wrench_weights{1.0, 1.0, 1.0, 10.0, 10.0, 10.0};
-  /// Subtract the momentum observer's external wrench from the desired wrench.
-  bool compensate_disturbance = true;
-  /// The compensated external force and torque are limited to these magnitudes (N, N m), so a
-  /// bad estimate cannot command an arbitrary wrench. > 0.
-  double max_compensated_force_n = 150.0;
-  double max_compensated_torque_nm = 40.0;
-  /// Fraction of each joint's URDF effort the output may use, (0, 1].
-  double torque_limit_fraction = 1.0;
-};
-
-/// Throws std::invalid_argument naming the field and value of an out-of-range figure.
-void Validate(const WbcSettings& settings);
-/// The same for the WBC part of the controller configuration.
+/// Every figure of the WBC is config::WbcConfig (section wbc of config/controller.yaml: gains,
+/// normal-force bounds, QP weights, disturbance compensation, torque limit).
+/// Throws std::invalid_argument naming the field and value of an out-of-range figure (the
+/// loader refuses such files first, with file and line).
 void Validate(const config::WbcConfig& config);
 
 /// What the WBC tracks: a plain value that the stand and balance modes (balance_modes.h) and,
@@ -97,10 +83,9 @@ struct WbcOutput {
 /// The WBC: an identity (non-copyable; holds a reference to the model).
 class WholeBodyController {
  public:
-  /// Validates `config` and `settings` (throws std::invalid_argument naming the field). Computes
-  /// the composite inertia at the nominal stance (allocates). `model` must outlive the WBC.
+  /// Validates `config` (throws std::invalid_argument naming the field). Computes the composite
+  /// inertia at the nominal stance (allocates). `model` must outlive the WBC.
   WholeBodyController(const model::RobotModel& model, const config::WbcConfig& config,
-                      const WbcSettings& settings = {},
                       const model::Vector3& g_W = model::kGravity_W);
   WholeBodyController(const WholeBodyController&) = delete;
   WholeBodyController& operator=(const WholeBodyController&) = delete;
@@ -112,7 +97,6 @@ class WholeBodyController {
 
   const WbcOutput& output() const { return output_; }
   const config::WbcConfig& config() const { return config_; }
-  const WbcSettings& settings() const { return settings_; }
   /// Total mass, kg, and composite rotational inertia about the CoM at the nominal stance, in B.
   double mass() const { return mass_; }
   const model::Matrix3& inertia_B() const { return I_B_; }
@@ -123,7 +107,6 @@ class WholeBodyController {
 
   const model::RobotModel& model_;
   config::WbcConfig config_;
-  WbcSettings settings_;
   model::Vector3 g_W_;
   double mass_ = 0.0;
   model::Matrix3 I_B_ = model::Matrix3::Identity();

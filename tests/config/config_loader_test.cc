@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <fstream>
 #include <functional>
@@ -376,6 +377,147 @@ TEST_F(ConfigLoaderTest, WbcForceBoundsInTheWrongOrderAreRefused) {
   EXPECT_EQ(ControllerError(text), ControllerPrefix(LineOf(text, "# upper bound of f_n")) +
                                        "wbc.max_normal_force_n: not above min_normal_force_n: got "
                                        "400, allowed > 500");
+}
+
+// ---- the WBC, balance-mode and estimator figures (formerly C++ defaults) ----
+
+TEST_F(ConfigLoaderTest, ShippedControllerHoldsTheWbcFigures) {
+  const WbcConfig w = LoadControllerConfig(kConfigDir / "controller.yaml").wbc;
+  EXPECT_EQ(w.wrench_weights, (std::array<double, 6>{1.0, 1.0, 1.0, 10.0, 10.0, 10.0}));
+  EXPECT_TRUE(w.compensate_disturbance);
+  EXPECT_EQ(w.max_compensated_force_n, 150.0);
+  EXPECT_EQ(w.max_compensated_torque_nm, 40.0);
+  EXPECT_EQ(w.torque_limit_fraction, 1.0);
+  EXPECT_EQ(w.force_bias_weight, 0.001);
+}
+
+TEST_F(ConfigLoaderTest, ShippedControllerHoldsTheBalanceFigures) {
+  const ControllerConfig c = LoadControllerConfig(kConfigDir / "controller.yaml");
+  const BalanceConfig& b = c.balance;
+  EXPECT_EQ(c.gait.nominal_height_m, 0.40);  // the stand height
+  EXPECT_EQ(b.com_margin_m, 0.05);
+  EXPECT_EQ(b.shift_duration_s, 1.0);
+  EXPECT_EQ(b.unload_duration_s, 0.3);
+  EXPECT_EQ(b.lift_height_m, 0.08);
+  EXPECT_EQ(b.lift_duration_s, 0.5);
+  EXPECT_EQ(b.lower_duration_s, 0.6);
+  EXPECT_EQ(b.press_depth_m, 0.02);
+  EXPECT_EQ(b.reload_duration_s, 0.12);
+  EXPECT_EQ(b.reload_force_n, 60.0);
+  EXPECT_EQ(b.height_change_duration_s, 1.0);
+}
+
+TEST_F(ConfigLoaderTest, ShippedControllerHoldsTheBaseStateFilterFigures) {
+  const BaseStateFilterConfig f =
+      LoadControllerConfig(kConfigDir / "controller.yaml").estimation.base_state;
+  EXPECT_EQ(f.accel_noise_mps2, 0.2);
+  EXPECT_EQ(f.stance_foot_noise_m_per_sqrt_s, 0.002);
+  EXPECT_EQ(f.swing_foot_noise_m_per_sqrt_s, 1.0);
+  EXPECT_EQ(f.kinematics_noise_m, 0.003);
+  EXPECT_EQ(f.stance_velocity_noise_mps, 0.05);
+  EXPECT_EQ(f.swing_velocity_noise_mps, 1000.0);
+  EXPECT_EQ(f.initial_position_sigma_m, 0.01);
+  EXPECT_EQ(f.initial_velocity_sigma_mps, 0.05);
+  EXPECT_EQ(f.max_dt_s, 0.05);
+}
+
+// One edit of the shipped controller.yaml and the message it must give.
+struct BadValue {
+  std::string from;  // unique in the shipped file
+  std::string to;    // unique in the edited file; its line is the message's
+  std::string message;  // after "<file>:<line>: "
+};
+
+TEST_F(ConfigLoaderTest, EachNewKeyRefusesAValueOutsideItsRange) {
+  const std::vector<BadValue> cases = {
+      {"wrench_weights: [1.0, 1.0, 1.0, 10.0,", "wrench_weights: [1.0, 0.0, 1.0, 10.0,",
+       "wbc.wrench_weights[1]: out of range: got 0, allowed (0, 1e+06]"},
+      {"max_compensated_force_n: 150.0", "max_compensated_force_n: -1.0",
+       "wbc.max_compensated_force_n: out of range: got -1, allowed (0, 5000]"},
+      {"max_compensated_torque_nm: 40.0", "max_compensated_torque_nm: 0",
+       "wbc.max_compensated_torque_nm: out of range: got 0, allowed (0, 1000]"},
+      {"torque_limit_fraction: 1.0", "torque_limit_fraction: 1.5",
+       "wbc.torque_limit_fraction: out of range: got 1.5, allowed (0, 1]"},
+      {"force_bias_weight: 0.001", "force_bias_weight: 0",
+       "wbc.force_bias_weight: out of range: got 0, allowed (0, 1e+06]"},
+      {"com_margin_m: 0.05", "com_margin_m: -0.01",
+       "balance.com_margin_m: out of range: got -0.01, allowed [0, 0.2]"},
+      {"shift_duration_s: 1.0", "shift_duration_s: 0",
+       "balance.shift_duration_s: out of range: got 0, allowed (0, 10]"},
+      {"unload_duration_s: 0.3", "unload_duration_s: 11",
+       "balance.unload_duration_s: out of range: got 11, allowed (0, 10]"},
+      {"lift_height_m: 0.08", "lift_height_m: 0.5",
+       "balance.lift_height_m: out of range: got 0.5, allowed (0, 0.3]"},
+      {"lift_duration_s: 0.5", "lift_duration_s: 0",
+       "balance.lift_duration_s: out of range: got 0, allowed (0, 10]"},
+      {"lower_duration_s: 0.6", "lower_duration_s: -0.6",
+       "balance.lower_duration_s: out of range: got -0.6, allowed (0, 10]"},
+      {"press_depth_m: 0.02", "press_depth_m: 0.2",
+       "balance.press_depth_m: out of range: got 0.2, allowed [0, 0.1]"},
+      {"reload_duration_s: 0.12", "reload_duration_s: 0",
+       "balance.reload_duration_s: out of range: got 0, allowed (0, 10]"},
+      {"reload_force_n: 60.0", "reload_force_n: 0",
+       "balance.reload_force_n: out of range: got 0, allowed (0, 1000]"},
+      {"height_change_duration_s: 1.0", "height_change_duration_s: 0",
+       "balance.height_change_duration_s: out of range: got 0, allowed (0, 10]"},
+      {"accel_noise_mps2: 0.2", "accel_noise_mps2: 0",
+       "estimation.base_state.accel_noise_mps2: out of range: got 0, allowed (0, 100]"},
+      {"stance_foot_noise_m_per_sqrt_s: 0.002", "stance_foot_noise_m_per_sqrt_s: 0",
+       "estimation.base_state.stance_foot_noise_m_per_sqrt_s: out of range: got 0, allowed "
+       "(0, 10]"},
+      {"swing_foot_noise_m_per_sqrt_s: 1.0", "swing_foot_noise_m_per_sqrt_s: 200",
+       "estimation.base_state.swing_foot_noise_m_per_sqrt_s: out of range: got 200, allowed "
+       "(0, 100]"},
+      {"kinematics_noise_m: 0.003", "kinematics_noise_m: 0",
+       "estimation.base_state.kinematics_noise_m: out of range: got 0, allowed (0, 1]"},
+      {"stance_velocity_noise_mps: 0.05", "stance_velocity_noise_mps: -1",
+       "estimation.base_state.stance_velocity_noise_mps: out of range: got -1, allowed (0, 100]"},
+      {"swing_velocity_noise_mps: 1000.0", "swing_velocity_noise_mps: 0",
+       "estimation.base_state.swing_velocity_noise_mps: out of range: got 0, allowed (0, 1e+06]"},
+      {"initial_position_sigma_m: 0.01", "initial_position_sigma_m: 0",
+       "estimation.base_state.initial_position_sigma_m: out of range: got 0, allowed (0, 10]"},
+      {"initial_velocity_sigma_mps: 0.05", "initial_velocity_sigma_mps: 20",
+       "estimation.base_state.initial_velocity_sigma_mps: out of range: got 20, allowed (0, 10]"},
+      {"max_dt_s: 0.05", "max_dt_s: 2",
+       "estimation.base_state.max_dt_s: out of range: got 2, allowed (0, 1]"},
+  };
+  for (const BadValue& c : cases) {
+    const std::string text = Replace(controller_text_, c.from, c.to);
+    EXPECT_EQ(ControllerError(text), ControllerPrefix(LineOf(text, c.to)) + c.message) << c.to;
+  }
+}
+
+TEST_F(ConfigLoaderTest, CompensateDisturbanceRefusesYes) {
+  const std::string text =
+      Replace(controller_text_, "compensate_disturbance: true", "compensate_disturbance: yes");
+  EXPECT_EQ(ControllerError(text),
+            ControllerPrefix(LineOf(text, "compensate_disturbance: yes")) +
+                "wbc.compensate_disturbance: wrong type: got yes, allowed true or false");
+}
+
+TEST_F(ConfigLoaderTest, NominalHeightOutsideTheStandRangeIsRefused) {
+  const std::string text =
+      Replace(controller_text_, "nominal_height_m: 0.40", "nominal_height_m: 0.8");
+  EXPECT_EQ(ControllerError(text),
+            ControllerPrefix(LineOf(text, "nominal_height_m: 0.8")) +
+                "gait.nominal_height_m: outside the WBC stand's height range: got 0.8, allowed "
+                "(0.1, 0.7)");
+}
+
+TEST_F(ConfigLoaderTest, ReloadForceAtTheWbcForceLimitIsRefused) {
+  const std::string text = Replace(controller_text_, "reload_force_n: 60.0", "reload_force_n: 400");
+  EXPECT_EQ(ControllerError(text),
+            ControllerPrefix(LineOf(text, "reload_force_n: 400")) +
+                "balance.reload_force_n: not below the WBC's normal-force limit: got 400, allowed "
+                "< wbc.max_normal_force_n = 400");
+}
+
+TEST_F(ConfigLoaderTest, FilterGapShorterThanAWbcPeriodIsRefused) {
+  const std::string text = Replace(controller_text_, "max_dt_s: 0.05", "max_dt_s: 0.001");
+  EXPECT_EQ(ControllerError(text),
+            ControllerPrefix(LineOf(text, "max_dt_s: 0.001")) +
+                "estimation.base_state.max_dt_s: shorter than one WBC period: got 0.001, allowed "
+                ">= 1 / loops.wbc_rate_hz = 0.004");
 }
 
 TEST_F(ConfigLoaderTest, MalformedYamlNamesTheLine) {

@@ -75,7 +75,7 @@ TEST(BaseStateEstimatorTest, StandingStillWithAnAccelerometerBiasKeepsTheVelocit
 }
 
 TEST(BaseStateEstimatorTest, RefusesANonPositiveNoiseFigure) {
-  BaseStateEstimatorSettings settings;
+  config::BaseStateFilterConfig settings;
   settings.kinematics_noise_m = 0.0;
   try {
     BaseStateEstimator filter(Aliengo(), settings);

@@ -66,7 +66,7 @@ TEST_F(WbcDaemonTest, BalanceRequestHandsTheStandingRobotToTheWbc) {
   Request(daemon::Request::kBalance);
   ASSERT_TRUE(RunUntil(daemon::ControlMode::kBalancing, 0.1));
   for (int i = 0; i < 500; ++i) Cycle();  // 2 s for the height transition
-  const double nominal = wbc::BalanceSettings{}.stand_height_m;
+  const double nominal = controller_.gait.nominal_height_m;
   double worst = 0.0;
   for (int i = 0; i < 500; ++i) {
     const daemon::DaemonState& state = Cycle();

@@ -30,7 +30,6 @@ inline WbcControllerConfig TestControllerConfig() {
   WbcControllerConfig config;
   config.controller = config::LoadControllerConfig(SUREFOOT_SOURCE_DIR "/config/controller.yaml");
   config.controller.stand_up.duration_s = 0.5;
-  config.rt.balance.stand_height_m = config.controller.gait.nominal_height_m;
   return config;
 }
 

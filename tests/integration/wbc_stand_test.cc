@@ -17,7 +17,7 @@ using testing::WbcSimRig;
 TEST(WbcStandTest, HoldsTheNominalHeightWithinOneCentimetre) {
   WbcSimRig rig(11);
   rig.RunUntilWbc(1.5);  // the height transition (1 s) is over
-  const double nominal = testing::TestControllerConfig().rt.balance.stand_height_m;
+  const double nominal = testing::TestControllerConfig().controller.gait.nominal_height_m;
   double worst = 0.0;
   double sum_sq = 0.0;
   int n = 0;

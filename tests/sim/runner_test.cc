@@ -95,7 +95,7 @@ TEST(RunnerTest, MissingScenarioIsABadArgument) {
 TEST(RunnerTest, UnknownControllerIsABadArgument) {
   const Cli cli = RunCli({"run", kFlat.string(), "--controller", "trot"});
   EXPECT_EQ(cli.code, 2);
-  EXPECT_NE(cli.err.find("--controller trot: unknown (allowed: daemon)"), std::string::npos)
+  EXPECT_NE(cli.err.find("--controller trot: unknown (allowed: daemon, wbc)"), std::string::npos)
       << cli.err;
 }
 

@@ -2,6 +2,7 @@
 // the file, line, key path, value and what is allowed.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <string>
 
 #include "config/yaml_reader.h"
@@ -28,7 +29,8 @@ TEST_P(ShippedScenario, LoadsAndBuilds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, ShippedScenario,
-                         ::testing::Values("flat", "steps", "planks", "planks_missing", "rocks", "foam"));
+                         ::testing::Values("flat", "steps", "planks", "planks_missing", "rocks", "foam",
+                                           "three_leg_stance"));
 
 TEST(ScenarioLoader, PlanksFileIsThePapersPlatform) {
   const Scenario s = LoadScenario(ScenarioFile("planks"));
@@ -182,6 +184,60 @@ TEST(ScenarioLoader, RefusesMoreRocksThanFit) {
   EXPECT_EQ(Refusal(rocks),
             "test.yaml:21: terrain.count: rocks do not fit the field: got 40, allowed at most 25 "
             "rocks of size up to 0.12 m in 1 x 1 m");
+}
+
+// ---- foot_lifts (the WBC's three-leg stances) ----
+
+const std::string kLifts = kValid + R"(foot_lifts:
+  - {leg: FL, start: 2.0, hold: 1.5}
+  - {leg: RR, start: 5.0, hold: 1.0}
+)";
+
+TEST(ScenarioLoader, FootLiftsLoadInOrder) {
+  const Scenario s = ParseScenario(kLifts, "test.yaml");
+  ASSERT_EQ(s.foot_lifts.size(), 2u);
+  EXPECT_EQ(s.foot_lifts[0].leg, 1);
+  EXPECT_EQ(s.foot_lifts[0].start, std::chrono::seconds(2));
+  EXPECT_EQ(s.foot_lifts[0].hold, std::chrono::milliseconds(1500));
+  EXPECT_EQ(s.foot_lifts[1].leg, 2);
+  EXPECT_EQ(s.foot_lifts[1].start, std::chrono::seconds(5));
+}
+
+TEST(ScenarioLoader, FootLiftsAreOptional) {
+  EXPECT_TRUE(ParseScenario(kValid, "test.yaml").foot_lifts.empty());
+}
+
+TEST(ScenarioLoader, RefusesAnUnknownLeg) {
+  EXPECT_EQ(Refusal(Replace(kLifts, "leg: FL", "leg: LF")),
+            "test.yaml:36: foot_lifts[0].leg: not an allowed choice: got LF, allowed one of {FR, "
+            "FL, RR, RL}");
+}
+
+TEST(ScenarioLoader, RefusesALiftThatStartsAtTheEndOfTheRun) {
+  EXPECT_EQ(Refusal(Replace(kLifts, "start: 5.0", "start: 10")),
+            "test.yaml:37: foot_lifts[1].start: out of range: got 10, allowed [0, 10)");
+}
+
+TEST(ScenarioLoader, RefusesLiftsOutOfOrder) {
+  EXPECT_EQ(Refusal(Replace(kLifts, "start: 5.0", "start: 1.0")),
+            "test.yaml:37: foot_lifts[1].start: before the previous lift's start: got 1, allowed "
+            ">= 2 (lifts in order)");
+}
+
+TEST(ScenarioLoader, RefusesAZeroHold) {
+  EXPECT_EQ(Refusal(Replace(kLifts, "hold: 1.5", "hold: 0")),
+            "test.yaml:36: foot_lifts[0].hold: out of range: got 0, allowed (0, 3600]");
+}
+
+TEST(ScenarioLoader, RefusesAnUnknownLiftKey) {
+  EXPECT_EQ(Refusal(Replace(kLifts, "hold: 1.5}", "hold: 1.5, height: 0.1}")),
+            "test.yaml:36: foot_lifts[0].height: unknown key: got height, allowed one of {leg, "
+            "start, hold}");
+}
+
+TEST(ScenarioLoader, RefusesAnEmptyLiftList) {
+  const std::string empty = kValid + "foot_lifts: []\n";
+  EXPECT_EQ(Refusal(empty), "test.yaml:35: foot_lifts: wrong size: got a list of 0, allowed 1..64 maps");
 }
 
 TEST(ScenarioLoader, RefusesAMissingFile) {

@@ -15,7 +15,12 @@ namespace surefoot::wbc {
 namespace {
 
 using testing::Aliengo;
+using testing::ShippedConfig;
 using testing::StandingState;
+
+BalanceModes ShippedModes() {
+  return BalanceModes(Aliengo(), ShippedConfig().balance, ShippedConfig().gait.nominal_height_m);
+}
 
 // Advances `state`'s stamp by `seconds` in 4 ms cycles, updating `modes` each cycle.
 void Advance(BalanceModes* modes, estimation::EstimatedState* state, double seconds) {
@@ -27,7 +32,7 @@ void Advance(BalanceModes* modes, estimation::EstimatedState* state, double seco
 }
 
 TEST(BalanceModesTest, ShiftMovesTheComTargetInsideTheTriangleWithTheMargin) {
-  BalanceModes modes(Aliengo());
+  BalanceModes modes = ShippedModes();
   estimation::EstimatedState state = StandingState();
   modes.Start(state);
   ASSERT_TRUE(modes.RequestLiftFoot(0));
@@ -37,11 +42,11 @@ TEST(BalanceModesTest, ShiftMovesTheComTargetInsideTheTriangleWithTheMargin) {
   const Eigen::Vector2d com_target =
       state.p_WCm.head<2>() + (modes.reference().p_WB - state.base.X_WB.translation()).head<2>();
   const Triangle2 others{state.p_WF[1].head<2>(), state.p_WF[2].head<2>(), state.p_WF[3].head<2>()};
-  EXPECT_NEAR(CalcSupportMargin(others, com_target), BalanceSettings{}.com_margin_m, 1e-6);
+  EXPECT_NEAR(CalcSupportMargin(others, com_target), ShippedConfig().balance.com_margin_m, 1e-6);
 }
 
 TEST(BalanceModesTest, LegIsUnloadedBeforeItSwings) {
-  BalanceModes modes(Aliengo());
+  BalanceModes modes = ShippedModes();
   estimation::EstimatedState state = StandingState();
   modes.Start(state);
   ASSERT_TRUE(modes.RequestLiftFoot(2));
@@ -53,11 +58,11 @@ TEST(BalanceModesTest, LegIsUnloadedBeforeItSwings) {
   EXPECT_FALSE(modes.reference().stance[2]);
   Advance(&modes, &state, 0.6);
   EXPECT_EQ(modes.phase(), LiftPhase::kHold);
-  EXPECT_NEAR(modes.reference().p_WF[2].z() - state.p_WF[2].z(), BalanceSettings{}.lift_height_m, 1e-9);
+  EXPECT_NEAR(modes.reference().p_WF[2].z() - state.p_WF[2].z(), ShippedConfig().balance.lift_height_m, 1e-9);
 }
 
 TEST(BalanceModesTest, RequestsAreTakenOnlyInTheirModes) {
-  BalanceModes modes(Aliengo());
+  BalanceModes modes = ShippedModes();
   estimation::EstimatedState state = StandingState();
   modes.Start(state);
   EXPECT_FALSE(modes.RequestPutDown());  // nothing is lifted
@@ -68,10 +73,8 @@ TEST(BalanceModesTest, RequestsAreTakenOnlyInTheirModes) {
 }
 
 TEST(BalanceModesTest, RefusesAStandHeightOutOfRange) {
-  BalanceSettings settings;
-  settings.stand_height_m = 0.9;
   try {
-    BalanceModes modes(Aliengo(), settings);
+    BalanceModes modes(Aliengo(), ShippedConfig().balance, 0.9);
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "balance modes: stand_height_m = 0.9 is out of range (allowed (0.1, 0.7))");

@@ -56,7 +56,7 @@ TEST(WbcNoAllocationTest, EstimationModesAndWbcAllocateNothingPerCycle) {
       config::LoadControllerConfig(SUREFOOT_SOURCE_DIR "/config/controller.yaml");
   estimation::Estimator estimator(Aliengo(), config.estimation);
   WholeBodyController wbc(Aliengo(), config.wbc);
-  BalanceModes modes(Aliengo());
+  BalanceModes modes(Aliengo(), config.balance, config.gait.nominal_height_m);
   model::Vector12 tau = model::Vector12::Zero();
   constexpr std::chrono::nanoseconds kPeriod{4'000'000};
   std::chrono::nanoseconds stamp{0};

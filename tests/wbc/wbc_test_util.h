@@ -2,11 +2,19 @@
 // Synthetic states for the WBC and estimation unit tests: the Aliengo standing at the nominal
 // stance on flat ground, as the Estimator would report it.
 
+#include "config/config_loader.h"
 #include "estimation/estimator.h"
 #include "model/algorithms.h"
 #include "model/robot_model.h"
 
 namespace surefoot::wbc::testing {
+
+/// The shipped config/controller.yaml (loaded once).
+inline const config::ControllerConfig& ShippedConfig() {
+  static const config::ControllerConfig config =
+      config::LoadControllerConfig(SUREFOOT_SOURCE_DIR "/config/controller.yaml");
+  return config;
+}
 
 inline const model::RobotModel& Aliengo() {
   static const model::RobotModel model =

@@ -111,9 +111,9 @@ TEST(WholeBodyControllerTest, SwingLegPullsTheFootTowardsItsTarget) {
 }
 
 TEST(WholeBodyControllerTest, TorquesAreClampedToTheEffortLimits) {
-  WbcSettings settings;
-  settings.torque_limit_fraction = 0.1;
-  WholeBodyController wbc(Aliengo(), ShippedWbcConfig(), settings);
+  config::WbcConfig config = ShippedWbcConfig();
+  config.torque_limit_fraction = 0.1;
+  WholeBodyController wbc(Aliengo(), config);
   const estimation::EstimatedState state = StandingState();
   const WbcOutput& out = wbc.Update(state, HoldReference(state));
   EXPECT_GT(out.saturated_joints, 0);
