@@ -183,7 +183,7 @@ TEST_F(ConfigLoaderTest, UnknownTopLevelKeyIsRefused) {
   EXPECT_EQ(ControllerError(text),
             ControllerPrefix(LineOf(text, "extra_section")) +
                 "extra_section: unknown key: got extra_section, allowed one of {loops, gait, mpc, "
-                "probing, estimation, wbc, stand_up}");
+                "probing, estimation, wbc, balance, stand_up}");
 }
 
 TEST_F(ConfigLoaderTest, UnknownNestedKeyIsRefused) {
@@ -430,9 +430,9 @@ struct BadValue {
 
 TEST_F(ConfigLoaderTest, EachNewKeyRefusesAValueOutsideItsRange) {
   const std::vector<BadValue> cases = {
-      {"wrench_weights: [1.0, 1.0, 1.0, 10.0,", "wrench_weights: [1.0, 0.0, 1.0, 10.0,",
+      {"wrench_weights: [1.0, 1.0, 1.0, 10.0,", "wrench_weights: [1.0, 0, 1.0, 10.0,",
        "wbc.wrench_weights[1]: out of range: got 0, allowed (0, 1e+06]"},
-      {"max_compensated_force_n: 150.0", "max_compensated_force_n: -1.0",
+      {"max_compensated_force_n: 150.0", "max_compensated_force_n: -1",
        "wbc.max_compensated_force_n: out of range: got -1, allowed (0, 5000]"},
       {"max_compensated_torque_nm: 40.0", "max_compensated_torque_nm: 0",
        "wbc.max_compensated_torque_nm: out of range: got 0, allowed (0, 1000]"},

@@ -237,7 +237,7 @@ TEST(ScenarioLoader, RefusesAnUnknownLiftKey) {
 
 TEST(ScenarioLoader, RefusesAnEmptyLiftList) {
   const std::string empty = kValid + "foot_lifts: []\n";
-  EXPECT_EQ(Refusal(empty), "test.yaml:35: foot_lifts: wrong size: got a list of 0, allowed 1..64 maps");
+  EXPECT_EQ(Refusal(empty), "test.yaml:35: foot_lifts: wrong length: got a list of 0, allowed a list of 1..64 maps");
 }
 
 TEST(ScenarioLoader, RefusesAMissingFile) {
