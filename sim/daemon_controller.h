@@ -21,6 +21,7 @@
 #include "daemon/sequencer.h"
 #include "model/robot_model.h"
 #include "sim/controller.h"
+#include "sim/scenario.h"
 #include "sim/scenario_runner.h"
 
 namespace surefoot::sim {
@@ -30,9 +31,11 @@ class DaemonController final : public Controller {
  public:
   /// Computes the stance and sit-pose feed-forward from `model` (gravity `gravity_mps2`). Throws
   /// std::invalid_argument as daemon::RtCycle does for an invalid configuration.
+  /// `walk`: the operator's walk to command (a scenario's `walk`), none if empty.
   DaemonController(const model::RobotModel& model, const config::RobotConfig& robot,
                    const config::ControllerConfig& controller, double gravity_mps2,
-                   const daemon::DaemonConfig& daemon = {});
+                   const daemon::DaemonConfig& daemon = {},
+                   std::optional<ScenarioWalk> walk = std::nullopt);
 
   /// Starts a fresh controller (damping, then the stand-up the Sequencer asks for at once).
   void Reset(const hal::RobotState& state) override;
@@ -58,6 +61,8 @@ class DaemonController final : public Controller {
   std::optional<daemon::Locomotion> locomotion_;
   daemon::TripleBuffer<daemon::ValidatedCommand> commands_;
   std::uint64_t commands_sent_ = 0;
+  std::optional<ScenarioWalk> walk_;
+  bool walk_sent_ = false;
   std::optional<daemon::Sequencer> sequencer_;
   std::optional<daemon::LockStepScheduler> scheduler_;
 };

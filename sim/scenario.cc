@@ -203,6 +203,22 @@ std::vector<FootLift> ReadFootLifts(const YamlMap& root, double duration_s) {
   return lifts;
 }
 
+std::optional<ScenarioWalk> ReadWalk(const YamlMap& root, double duration_s) {
+  if (!root.Has("walk")) return std::nullopt;
+  const YamlMap m = root.GetMap("walk");
+  ScenarioWalk walk;
+  const double start = m.GetDouble("start", {.min = 0.0, .max = duration_s, .max_exclusive = true});
+  walk.start = std::chrono::nanoseconds(std::llround(start * 1e9));
+  const auto d = m.GetArray<2>("direction", {-1.0, 1.0});
+  const double norm = std::hypot(d[0], d[1]);
+  if (norm < 0.1) {
+    m.Fail("direction", "too short to give a direction",
+           "[" + Num(d[0]) + ", " + Num(d[1]) + "]", "a norm >= 0.1");
+  }
+  walk.direction_B = {d[0] / norm, d[1] / norm};
+  return walk;
+}
+
 Scenario ReadScenario(const YamlMap& root) {
   Scenario s;
   s.name = root.GetString("name");
@@ -219,6 +235,7 @@ Scenario ReadScenario(const YamlMap& root) {
   s.elevation_map = ReadElevationMap(root.GetMap("elevation_map"));
   s.terrain = ReadTerrain(root.GetMap("terrain"), friction);
   s.foot_lifts = ReadFootLifts(root, duration);
+  s.walk = ReadWalk(root, duration);
   root.Finish();
   return s;
 }

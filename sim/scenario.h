@@ -11,9 +11,11 @@
 /// Ranged parameters are written either as a number or as `{min: a, max: b}`; Terrain::Build
 /// draws them with the run's seed. The files' comments document every key.
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -40,6 +42,13 @@ struct FootLift {
   std::chrono::nanoseconds hold{0};     ///< time the foot is held up before it is put down
 };
 
+/// The operator's walk of a run with the daemon controller (as `surefootctl walk --no-probe
+/// --dir X,Y` would command it): given at `start`, or once the robot stands if later.
+struct ScenarioWalk {
+  std::chrono::nanoseconds start{0};          ///< simulated time of the command
+  std::array<double, 2> direction_B{1.0, 0.0};  ///< unit, in the base heading frame (x forward)
+};
+
 /// One scenario: a value.
 struct Scenario {
   std::string name;                          ///< for logs and metrics
@@ -53,6 +62,8 @@ struct Scenario {
   /// Optional key `foot_lifts`: in order of start (non-decreasing), each before the run's end;
   /// empty when absent.
   std::vector<FootLift> foot_lifts;
+  /// Optional key `walk`: the operator's walk (daemon controller); absent: the robot stands.
+  std::optional<ScenarioWalk> walk;
 };
 
 /// Reads and validates a scenario file. Throws config::ConfigError (a std::runtime_error) with
