@@ -3,6 +3,7 @@
 // figures are printed; the bounds are the outcome asserted.
 
 #include <cmath>
+#include <array>
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -23,6 +24,7 @@ struct WalkFigures {
   double max_tilt = 0.0;            // roll or pitch, rad
   double min_com_margin = 1.0;      // true CoM in the true support triangle during swings, m
   double max_step_error = 0.0;      // true step against the planned one, m
+  double max_touchdown_height = 0.0;  // |z| of the landed foot against its lift-off, m
   int steps = 0;
   int trunk_contacts = 0;
 };
@@ -67,16 +69,18 @@ WalkFigures WalkStrides(WalkRig* walk, const Eigen::Vector2d& direction, int str
   for (const testing::SwingRecord& s : walk->swings()) {
     if (!s.landed) continue;
     fig.max_step_error = std::max(fig.max_step_error, s.StepError());
+    fig.max_touchdown_height =
+        std::max(fig.max_touchdown_height, std::abs(s.p_true_touchdown.z() - s.p_true_liftoff.z()));
     ++fig.steps;
   }
   fig.trunk_contacts = rig.truth().trunk_contacts;
   std::printf("strides (end to end):");
   for (double d : fig.stride_displacement) std::printf(" %.1f mm", 1e3 * d);
   std::printf("; stand to stand %.1f mm (estimated %.1f mm), lateral %.1f mm; max height error "
-              "%.1f mm, max tilt %.3f rad, min CoM margin %.1f mm, %d steps, max step error %.1f mm\n",
+              "%.1f mm, max tilt %.3f rad, min CoM margin %.1f mm, %d steps, max step error %.1f mm (height %.1f mm)\n",
               1e3 * fig.total_displacement, 1e3 * fig.estimated_displacement,
               1e3 * fig.total_lateral, 1e3 * fig.max_height_error, fig.max_tilt,
-              1e3 * fig.min_com_margin, fig.steps, 1e3 * fig.max_step_error);
+              1e3 * fig.min_com_margin, fig.steps, 1e3 * fig.max_step_error, 1e3 * fig.max_touchdown_height);
   walk->PrintSolveTimes();
   return fig;
 }
@@ -93,8 +97,88 @@ TEST(WalkSimTest, CrawlsForwardThreeStridesOfTenCentimetres) {
   EXPECT_GT(fig.min_com_margin, 0.02);
   EXPECT_EQ(fig.steps, 12);
   EXPECT_LT(fig.max_step_error, 0.03);
+  EXPECT_LT(fig.max_touchdown_height, 0.01);
   EXPECT_EQ(fig.trunk_contacts, 0);
   EXPECT_EQ(walk.unusable(), 0);
+}
+
+TEST(WalkSimTest, CrawlsDiagonallyTwoStrides) {
+  WalkRig walk(72);
+  const WalkFigures fig = WalkStrides(&walk, Eigen::Vector2d(1.0, 1.0).normalized(), 2);
+  const double target = walk.controller_config().gait.target_distance_m;
+  for (double d : fig.stride_displacement) EXPECT_NEAR(d, target, 0.03);
+  EXPECT_NEAR(fig.total_displacement, 2 * target, 0.05);
+  EXPECT_LT(std::abs(fig.total_lateral), 0.03);
+  EXPECT_LT(fig.max_height_error, 0.03);
+  EXPECT_LT(fig.max_tilt, 0.1);
+  EXPECT_GT(fig.min_com_margin, 0.02);
+  EXPECT_EQ(fig.steps, 8);
+  EXPECT_LT(fig.max_step_error, 0.03);
+  EXPECT_EQ(fig.trunk_contacts, 0);
+  EXPECT_EQ(walk.unusable(), 0);
+}
+
+TEST(WalkSimTest, CrawlsSidewaysTwoStrides) {
+  WalkRig walk(73);
+  const WalkFigures fig = WalkStrides(&walk, Eigen::Vector2d(0.0, 1.0), 2);
+  const double target = walk.controller_config().gait.target_distance_m;
+  for (double d : fig.stride_displacement) EXPECT_NEAR(d, target, 0.03);
+  EXPECT_NEAR(fig.total_displacement, 2 * target, 0.05);
+  EXPECT_LT(std::abs(fig.total_lateral), 0.03);
+  EXPECT_LT(fig.max_height_error, 0.03);
+  EXPECT_LT(fig.max_tilt, 0.1);
+  EXPECT_GT(fig.min_com_margin, 0.02);
+  EXPECT_EQ(fig.steps, 8);
+  EXPECT_LT(fig.max_step_error, 0.03);
+  EXPECT_EQ(fig.trunk_contacts, 0);
+  EXPECT_EQ(walk.unusable(), 0);
+}
+
+// Stop in the middle of the first swing: that foot lands where planned, no other foot lifts, and
+// the robot ends standing still on four loaded feet with the CoM inside them.
+TEST(WalkSimTest, StopFinishesTheSwingInProgressThenStands) {
+  WalkRig walk(74);
+  auto& rig = walk.rig();
+  walk.StartTracking(1.0);
+  const std::array<model::Vector3, 4> feet_before = rig.truth().p_WF;
+  const estimation::EstimatedState& est = rig.controller().estimate();
+  walk.walker().Walk(testing::Seconds(est.stamp), wbc::CalcCentroidalState(walk.model(), est),
+                     Eigen::Vector2d(1.0, 0.0));
+  const double slot = walk.controller_config().gait.stride_duration_s / 4.0;
+  walk.Run(0.75 * slot);  // the first leg swings over the second half of its slot
+  const int first = walk.walker().settings().first_leg;
+  ASSERT_FALSE(walk.applied().plan.schedule.ContactsAt(testing::Seconds(rig.world().time()))
+                   [static_cast<std::size_t>(first)]);
+  walk.walker().Stop();
+  walk.Run(3.0);
+  EXPECT_FALSE(walk.walker().walking());
+  ASSERT_EQ(walk.swings().size(), 1u);
+  EXPECT_TRUE(walk.swings()[0].landed);
+  EXPECT_LT(walk.swings()[0].StepError(), 0.03);
+  for (int leg = 0; leg < 4; ++leg) {
+    const auto l = static_cast<std::size_t>(leg);
+    if (leg != first) {
+      EXPECT_LT((rig.truth().p_WF[l] - feet_before[l]).norm(), 0.01) << "leg " << leg;
+    }
+    EXPECT_GT(rig.truth().f_WF[l].z(), 0.1 * rig.weight()) << "leg " << leg;
+  }
+  // The CoM well inside the four feet: distance to the edges of their quadrilateral, taken
+  // around it (FR, FL, RL, RR; convex for any stance of the crawl).
+  const model::Vector3 com = rig.TrueCom();
+  const std::array<int, 4> around{0, 1, 3, 2};
+  double margin = 1.0;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const Eigen::Vector2d a = rig.truth().p_WF[static_cast<std::size_t>(around[k])].head<2>();
+    const Eigen::Vector2d b = rig.truth().p_WF[static_cast<std::size_t>(around[(k + 1) % 4])].head<2>();
+    const Eigen::Vector2d e = b - a;
+    const Eigen::Vector2d w = com.head<2>() - a;
+    margin = std::min(margin, (e.x() * w.y() - e.y() * w.x()) / e.norm());
+  }
+  std::printf("stopped: CoM margin %.1f mm, speed %.1f mm/s\n", 1e3 * margin,
+              1e3 * rig.truth().v_WB.norm());
+  EXPECT_GT(margin, 0.03);
+  EXPECT_LT(rig.truth().v_WB.norm(), 0.02);
+  EXPECT_EQ(rig.truth().trunk_contacts, 0);
 }
 
 }  // namespace
