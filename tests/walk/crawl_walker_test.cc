@@ -1,0 +1,224 @@
+// CrawlWalker on the centroidal model alone (the state follows the MPC's own policy, 100 Hz) and
+// the policy reference for the WBC: validation, the rolling plan, the base shifts, Stop, and the
+// conversions between the estimate, the policy and the WBC's reference.
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "mpc/ocp/terms.h"
+#include "mpc/walk/crawl_walker.h"
+#include "tests/walk/walk_test_util.h"
+#include "wbc/policy_reference.h"
+
+namespace surefoot::walk {
+namespace {
+
+using mpc::CrawlWalker;
+using testing::AliengoCentroidal;
+using testing::ShippedConfig;
+
+std::string ConstructionError(const config::GaitConfig& gait, const mpc::CrawlWalkerSettings& s) {
+  try {
+    CrawlWalker walker(AliengoCentroidal(), ShippedConfig().mpc, gait, s);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CrawlWalkerTest, RejectsAZeroStrideNamingTheField) {
+  config::GaitConfig gait = ShippedConfig().gait;
+  gait.stride_duration_s = 0.0;
+  EXPECT_EQ(ConstructionError(gait, {}),
+            "GaitConfig.stride_duration_s = 0 is out of range (allowed: (0, 60])");
+}
+
+TEST(CrawlWalkerTest, RejectsASwingFractionOfOne) {
+  mpc::CrawlWalkerSettings s;
+  s.swing_fraction = 1.0;
+  EXPECT_NE(ConstructionError(ShippedConfig().gait, s).find("CrawlWalkerSettings.swing_fraction = 1"),
+            std::string::npos);
+}
+
+TEST(CrawlWalkerTest, RejectsABadMpcConfigNamingTheField) {
+  config::MpcConfig mpc = ShippedConfig().mpc;
+  mpc.sqp_iterations = 0;
+  try {
+    CrawlWalker walker(AliengoCentroidal(), mpc, ShippedConfig().gait);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sqp_iterations = 0"), std::string::npos) << e.what();
+  }
+}
+
+// One swing seen in the published plans.
+struct SeenSwing {
+  int leg;
+  double t_liftoff;
+  double t_touchdown;
+};
+
+// Closed loop on the model: Steps at 100 Hz on [t_begin, t_end), the state following the policy.
+// Calls `each` after every Step.
+template <typename Each>
+mpc::StateVector RunOnModel(CrawlWalker* walker, mpc::StateVector x, double t_begin, double t_end,
+                            Each each) {
+  const double dt = 0.01;
+  for (int k = 0; t_begin + k * dt < t_end - 1e-9; ++k) {
+    const double t = t_begin + k * dt;
+    EXPECT_TRUE(mpc::IsUsable(walker->Step(t, x))) << "t = " << t;
+    each(t);
+    x = walker->solution().policy.CalcState(t + dt);
+  }
+  return x;
+}
+
+void Remember(const mpc::Plan& plan, std::vector<SeenSwing>* seen) {
+  for (int i = 0; i < plan.schedule.num_swings(); ++i) {
+    const mpc::SwingPhase& s = plan.schedule.swing(i);
+    bool known = false;
+    for (const SeenSwing& k : *seen) known = known || (k.leg == s.leg && std::abs(k.t_liftoff - s.t_liftoff) < 1e-9);
+    if (!known) seen->push_back({s.leg, s.t_liftoff, s.t_touchdown});
+  }
+}
+
+TEST(CrawlWalkerTest, StridesChainWithoutAPauseAndThePlanCoversTheHorizon) {
+  const config::ControllerConfig& cfg = ShippedConfig();
+  CrawlWalker walker(AliengoCentroidal(), cfg.mpc, cfg.gait);
+  const mpc::StateVector x0 = testing::StandingState();
+  walker.Stand(0.0, x0);
+  walker.Walk(0.0, x0, Eigen::Vector2d(1.0, 0.0));
+  walker.WarmUp(0.0, x0, 5);
+  std::vector<SeenSwing> seen;
+  double min_cover = 1e9;
+  RunOnModel(&walker, x0, 0.0, 5.0, [&](double t) {
+    const mpc::ModeSchedule& s = walker.solution().plan.schedule;
+    ASSERT_GT(s.num_swings(), 0);
+    min_cover = std::min(min_cover, s.swing(s.num_swings() - 1).t_touchdown - (t + cfg.mpc.horizon_s));
+    Remember(walker.solution().plan, &seen);
+  });
+  EXPECT_GE(min_cover, 0.0) << "the plan ended inside the horizon";
+  // Slots of stride / 4 = 1 s, each swinging its second half, in the crawl order from RL.
+  ASSERT_GE(seen.size(), 8u);
+  const std::array<int, 4> order = mpc::CrawlLegOrder(3);
+  for (std::size_t i = 0; i < 8; ++i) {
+    EXPECT_EQ(seen[i].leg, order[i % 4]) << "swing " << i;
+    EXPECT_NEAR(seen[i].t_liftoff, 0.5 + static_cast<double>(i), 1e-9) << "swing " << i;
+    EXPECT_NEAR(seen[i].t_touchdown, 1.0 + static_cast<double>(i), 1e-9) << "swing " << i;
+  }
+}
+
+TEST(CrawlWalkerTest, BaseReferencePutsTheComInsideTheSupportTriangleDuringEverySwing) {
+  const config::ControllerConfig& cfg = ShippedConfig();
+  CrawlWalker walker(AliengoCentroidal(), cfg.mpc, cfg.gait);
+  const mpc::StateVector x0 = testing::StandingState();
+  walker.Walk(0.0, x0, Eigen::Vector2d(1.0, 0.0));
+  double min_margin = 1.0;
+  int samples = 0;
+  RunOnModel(&walker, x0, 0.0, 5.0, [&](double t) {
+    const mpc::Plan& plan = walker.solution().plan;
+    const mpc::ContactFlags c = plan.schedule.ContactsAt(t);
+    for (int leg = 0; leg < 4; ++leg) {
+      if (c[static_cast<std::size_t>(leg)]) continue;
+      mpc::NodeParams p;
+      plan.Sample(AliengoCentroidal(), t, &p);
+      mpc::NodeKinematics kin;
+      AliengoCentroidal().CalcKinematics(p.x_ref, mpc::InputVector::Zero(), false, &kin);
+      // The triangle of the stance feet's references.
+      for (int other = 0; other < 4; ++other) kin.p_WF[static_cast<std::size_t>(other)] = p.p_WF_ref[static_cast<std::size_t>(other)];
+      min_margin = std::min(min_margin, mpc::CalcSupportPolygonDistance(kin, leg));
+      ++samples;
+    }
+  });
+  EXPECT_EQ(samples, 250);
+  // The stance feet are referenced where the state has them, a few mm from where the stride
+  // planned them.
+  EXPECT_GT(min_margin, walker.settings().com_margin_m - 0.01);
+}
+
+TEST(CrawlWalkerTest, StopKeepsTheSwingInProgressAndNoLaterOne) {
+  const config::ControllerConfig& cfg = ShippedConfig();
+  CrawlWalker walker(AliengoCentroidal(), cfg.mpc, cfg.gait);
+  const mpc::StateVector x0 = testing::StandingState();
+  walker.Walk(0.0, x0, Eigen::Vector2d(1.0, 0.0));
+  mpc::StateVector x = RunOnModel(&walker, x0, 0.0, 1.75, [](double) {});  // in the 2nd swing
+  EXPECT_TRUE(walker.walking());
+  walker.Stop();
+  std::vector<SeenSwing> seen;
+  x = RunOnModel(&walker, x, 1.75, 3.0, [&](double) { Remember(walker.solution().plan, &seen); });
+  ASSERT_EQ(seen.size(), 1u);
+  EXPECT_NEAR(seen[0].t_touchdown, 2.0, 1e-9);
+  EXPECT_FALSE(walker.walking());
+  EXPECT_EQ(walker.solution().plan.schedule.num_swings(), 0);
+}
+
+TEST(MakeTrackingReferenceTest, StandingReferenceHoldsThePoseAndSharesTheWeight) {
+  const config::ControllerConfig& cfg = ShippedConfig();
+  config::GaitConfig gait = cfg.gait;
+  // The nominal height of the state's joints, so that the standing plan holds x0's height.
+  gait.nominal_height_m = model::CalcStandingHeight(testing::AliengoModel(), model::NominalStanceJoints());
+  CrawlWalker walker(AliengoCentroidal(), cfg.mpc, gait);
+  const mpc::StateVector x0 = testing::StandingState(0.3, -0.2);
+  walker.Stand(2.0, x0);
+  walker.WarmUp(2.0, x0, 10);
+  wbc::WbcReference r;
+  wbc::MakeTrackingReference(AliengoCentroidal(), walker.solution(), 2.5, &r);
+  EXPECT_LT((r.p_WB - x0.segment<3>(mpc::idx::kBasePosition)).norm(), 0.005);
+  EXPECT_LT(r.v_WB.norm(), 0.01);
+  double fz = 0.0;
+  for (int leg = 0; leg < 4; ++leg) {
+    EXPECT_TRUE(r.stance[static_cast<std::size_t>(leg)]);
+    fz += r.f_WF[static_cast<std::size_t>(leg)].z();
+  }
+  EXPECT_NEAR(fz, AliengoCentroidal().mass() * 9.81, 2.0);
+  EXPECT_LT(r.a_WB.norm(), 0.1);
+}
+
+TEST(MakeTrackingReferenceTest, SwingFootFollowsThePlansSplineAndHasNoForce) {
+  const config::ControllerConfig& cfg = ShippedConfig();
+  CrawlWalker walker(AliengoCentroidal(), cfg.mpc, cfg.gait);
+  const mpc::StateVector x0 = testing::StandingState();
+  walker.Walk(0.0, x0, Eigen::Vector2d(1.0, 0.0));
+  RunOnModel(&walker, x0, 0.0, 0.71, [](double) {});
+  const double t = 0.75;  // the first leg (RL) is half-way through its swing
+  const mpc::MpcSolution& sol = walker.solution();
+  wbc::WbcReference r;
+  wbc::MakeTrackingReference(AliengoCentroidal(), sol, t, &r);
+  EXPECT_FALSE(r.stance[3]);
+  EXPECT_EQ(r.f_WF[3].norm(), 0.0);
+  mpc::NodeParams p;
+  sol.plan.Sample(AliengoCentroidal(), t, &p);
+  EXPECT_LT((r.p_WF[3] - p.p_WF_ref[3]).norm(), 1e-9);
+  EXPECT_LT((r.v_WF[3] - p.v_WF_ref[3]).norm(), 1e-9);
+  // Apex: the foot is the step height above its lift-off.
+  EXPECT_NEAR(r.p_WF[3].z() - sol.plan.p_WF_initial[3].z(), cfg.gait.step_height_m, 1e-3);
+  const mpc::InputVector u = sol.policy.CalcInput(t);
+  for (int leg = 0; leg < 3; ++leg) {
+    EXPECT_TRUE(r.stance[static_cast<std::size_t>(leg)]);
+    EXPECT_LT((r.f_WF[static_cast<std::size_t>(leg)] - u.segment<3>(mpc::idx::Force(leg))).norm(), 1e-9);
+  }
+}
+
+TEST(CalcCentroidalStateTest, RoundTripsTheBaseTwistThroughTheCentroidalModel) {
+  mpc::StateVector x = testing::StandingState(0.1, 0.2);
+  x.segment<3>(mpc::idx::kBaseEuler) = mpc::Vector3(0.4, -0.05, 0.08);  // yaw, pitch, roll
+  const model::Vector3 v_WB(0.2, -0.1, 0.05);
+  const model::Vector3 w_WB(0.1, 0.3, -0.2);
+  const mpc::StateVector xc =
+      wbc::CalcCentroidalState(AliengoCentroidal(), testing::EstimateAt(x, v_WB, w_WB));
+  EXPECT_LT((xc.segment<6>(mpc::idx::kBasePosition) - x.segment<6>(mpc::idx::kBasePosition)).norm(), 1e-12);
+  EXPECT_LT((xc.segment<12>(mpc::idx::kJoints) - x.segment<12>(mpc::idx::kJoints)).norm(), 0.0 + 1e-15);
+  // The model's kinematics give back the base twist: at the nominal joints its inertia is the
+  // centroidal momentum matrix's.
+  mpc::NodeKinematics kin;
+  AliengoCentroidal().CalcKinematics(xc, mpc::InputVector::Zero(), false, &kin);
+  EXPECT_LT((kin.w_WB - w_WB).norm(), 1e-6);
+  EXPECT_LT((kin.p_dot - v_WB).norm(), 1e-6);
+}
+
+}  // namespace
+}  // namespace surefoot::walk
