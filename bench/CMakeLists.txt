@@ -45,3 +45,8 @@ endif()
 if(TARGET surefoot_wbc)
   surefoot_add_benchmark(bench_wbc SOURCES bench_wbc.cc DEPS surefoot::wbc surefoot::estimation)
 endif()
+
+# walk: one CrawlWalker::Step (rolling crawl plan + one real-time SQP iteration), median and p99.
+if(TARGET surefoot_mpc_walk)
+  surefoot_add_benchmark(bench_walk SOURCES bench_walk.cc DEPS surefoot::mpc_walk surefoot::config)
+endif()
