@@ -61,29 +61,37 @@ double TriangleMargin(const std::array<Eigen::Vector2d, 3>& tri, const Eigen::Ve
   return d;
 }
 
-// The point nearest p on the segment from p to the triangle's incenter whose margin is at least
-// `margin` (the incenter when the triangle is too small). The margin is concave along the
-// segment and largest at the incenter, so it increases along it: bisection.
+Eigen::Vector2d NearestOnSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                 const Eigen::Vector2d& p) {
+  const Eigen::Vector2d d = b - a;
+  const double s = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+  return a + s * d;
+}
+
+// The point nearest p whose margin inside the triangle is at least `margin` (the incenter when
+// the triangle is too small): the smallest base shift that gives the margin. The points of
+// margin >= m form the triangle shrunk about the incenter by (r - m) / r, r the inradius.
 Eigen::Vector2d ShiftIntoTriangle(const std::array<Eigen::Vector2d, 3>& tri,
                                   const Eigen::Vector2d& p, double margin) {
-  if (TriangleMargin(tri, p) >= margin) return p;
   const double a = (tri[1] - tri[2]).norm();
   const double b = (tri[2] - tri[0]).norm();
   const double c = (tri[0] - tri[1]).norm();
   const double perimeter = a + b + c;
-  if (perimeter < 1e-9) return p;
+  const double area2 = std::abs(Cross2(tri[1] - tri[0], tri[2] - tri[0]));
+  if (perimeter < 1e-9 || area2 < 1e-12) return p;
   const Eigen::Vector2d incenter = (a * tri[0] + b * tri[1] + c * tri[2]) / perimeter;
-  if (TriangleMargin(tri, incenter) <= margin) return incenter;
-  double lo = 0.0, hi = 1.0;
-  for (int i = 0; i < 40; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    if (TriangleMargin(tri, p + mid * (incenter - p)) >= margin) {
-      hi = mid;
-    } else {
-      lo = mid;
-    }
+  const double r = area2 / perimeter;
+  if (margin >= r) return incenter;
+  const double scale = (r - margin) / r;
+  std::array<Eigen::Vector2d, 3> shrunk;
+  for (std::size_t i = 0; i < 3; ++i) shrunk[i] = incenter + scale * (tri[i] - incenter);
+  if (TriangleMargin(shrunk, p) >= 0.0) return p;
+  Eigen::Vector2d best = NearestOnSegment(shrunk[0], shrunk[1], p);
+  for (std::size_t i = 1; i < 3; ++i) {
+    const Eigen::Vector2d candidate = NearestOnSegment(shrunk[i], shrunk[(i + 1) % 3], p);
+    if ((candidate - p).squaredNorm() < (best - p).squaredNorm()) best = candidate;
   }
-  return p + hi * (incenter - p);
+  return best;
 }
 
 Eigen::Matrix2d YawRotation2(double yaw) {

@@ -5,10 +5,12 @@
 /// stride) kept ahead of the SQP's horizon, and one real-time SQP iteration per call.
 ///
 /// Each leg's slot (a quarter stride) starts with a four-leg stance in which the base reference
-/// shifts so that the CoM is at least CrawlWalkerSettings::com_margin_m inside the support
-/// triangle of the three other feet, then the leg swings while the base holds there. The
-/// support-polygon constraint of the problem (ProbingSpec) is set on the leg that swings next,
-/// from the start of its slot's shift to its touch-down. Stance feet are referenced where the
+/// makes the smallest shift (from its linear progress along the stride) that puts the CoM
+/// CrawlWalkerSettings::com_margin_m inside the support triangle of the three other feet, then
+/// the leg swings while the base holds there. The support-polygon constraint of the problem
+/// (ProbingSpec) is set on the leg that swings next, from support_polygon_lead_s before its
+/// lift-off to its touch-down; with the paper's barrier (mu 100) it dominates the base tracking
+/// there and holds the CoM near the triangle's middle. Stance feet are referenced where the
 /// state x0 puts them (so the MPC's stance references follow where the feet really landed);
 /// touch-down targets are the nominal footholds under each stride's target base pose.
 

@@ -64,6 +64,24 @@ class WalkRig {
     Run(settle_s);
   }
 
+  /// As the daemon starts a walk: from the WBC's stand, Walk on a cold solver (no standing plan,
+  /// no warm-up), its first real-time iteration tracked at once.
+  void StartWalkingCold(const Eigen::Vector2d& direction) {
+    rig_.RunUntilWbc(1.0);
+    const estimation::EstimatedState& est = rig_.controller().estimate();
+    const double t = Seconds(est.stamp);
+    const mpc::StateVector x0 = wbc::CalcCentroidalState(model_, est);
+    walker_.Walk(t, x0, direction);
+    walker_.Step(t, x0);
+    applied_ = walker_.solution();
+    pending_ = walker_.solution();
+    next_mpc_ = t + kMpcPeriod;
+    wbc::WbcReference reference;
+    wbc::MakeTrackingReference(model_, applied_, t, &reference);
+    rig_.controller().modes().SetTrackingReference(reference);
+    EXPECT_TRUE(rig_.controller().modes().RequestTrack());
+  }
+
   /// One WBC cycle with the MPC when due.
   void Cycle() {
     const estimation::EstimatedState& est = rig_.controller().estimate();

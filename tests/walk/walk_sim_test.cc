@@ -134,6 +134,37 @@ TEST(WalkSimTest, CrawlsSidewaysTwoStrides) {
   EXPECT_EQ(walk.unusable(), 0);
 }
 
+// As the daemon does it: the walk begins from the WBC's stand on a cold solver (no standing
+// plan, no warm-up); two strides, the second one measured end to end.
+TEST(WalkSimTest, StartsFromTheWbcStandOnAColdSolver) {
+  WalkRig walk(75);
+  auto& rig = walk.rig();
+  walk.StartWalkingCold(Eigen::Vector2d(1.0, 0.0));
+  const double z0 = rig.truth().X_WB.translation().z();
+  double max_height_error = 0.0, max_tilt = 0.0, min_margin = 1.0;
+  const auto track = [&] {
+    max_height_error = std::max(max_height_error, std::abs(rig.truth().X_WB.translation().z() - z0));
+    const model::Vector3 rpy = wbc::testing::RollPitchYaw(rig.truth().X_WB.linear());
+    max_tilt = std::max({max_tilt, std::abs(rpy.x()), std::abs(rpy.y())});
+    min_margin = std::min(min_margin, walk.SwingComMargin());
+  };
+  const double stride_s = walk.controller_config().gait.stride_duration_s;
+  walk.Run(stride_s, track);
+  const double end_first = rig.truth().X_WB.translation().x();
+  walk.Run(stride_s, track);
+  const double second = rig.truth().X_WB.translation().x() - end_first;
+  std::printf("cold start: second stride %.1f mm, max height error %.1f mm, max tilt %.3f rad, "
+              "min CoM margin %.1f mm\n", 1e3 * second, 1e3 * max_height_error, max_tilt,
+              1e3 * min_margin);
+  walk.PrintSolveTimes();
+  EXPECT_NEAR(second, walk.controller_config().gait.target_distance_m, 0.03);
+  EXPECT_LT(max_height_error, 0.03);
+  EXPECT_LT(max_tilt, 0.1);
+  EXPECT_GT(min_margin, 0.02);
+  EXPECT_EQ(rig.truth().trunk_contacts, 0);
+  EXPECT_EQ(walk.unusable(), 0);
+}
+
 // Stop in the middle of the first swing: that foot lands where planned, no other foot lifts, and
 // the robot ends standing still on four loaded feet with the CoM inside them.
 TEST(WalkSimTest, StopFinishesTheSwingInProgressThenStands) {
