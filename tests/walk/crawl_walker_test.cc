@@ -156,6 +156,36 @@ TEST(CrawlWalkerTest, StopKeepsTheSwingInProgressAndNoLaterOne) {
   EXPECT_EQ(walker.solution().plan.schedule.num_swings(), 0);
 }
 
+// A new direction while walking applies from the next stride planned: each foot's touch-down
+// target in the second stride is the target distance to the left of its first-stride one.
+TEST(CrawlWalkerTest, ANewDirectionTurnsTheNextStride) {
+  const config::ControllerConfig& cfg = ShippedConfig();
+  CrawlWalker walker(AliengoCentroidal(), cfg.mpc, cfg.gait);
+  const mpc::StateVector x0 = testing::StandingState();
+  walker.Walk(0.0, x0, Eigen::Vector2d(1.0, 0.0));
+  mpc::StateVector x = RunOnModel(&walker, x0, 0.0, 1.0, [](double) {});
+  walker.Walk(1.0, x, Eigen::Vector2d(0.0, 2.0));  // normalised
+  // Touch-down targets by leg, first stride (lift-off before 4 s) and second.
+  std::array<std::array<mpc::Vector3, 4>, 2> target{};
+  std::array<std::array<bool, 4>, 2> seen{};
+  RunOnModel(&walker, x, 1.0, 3.0, [&](double) {
+    const mpc::Plan& plan = walker.solution().plan;
+    for (int i = 0; i < plan.schedule.num_swings(); ++i) {
+      const mpc::SwingPhase& s = plan.schedule.swing(i);
+      const std::size_t stride = s.t_liftoff < 4.0 ? 0 : 1;
+      target[stride][static_cast<std::size_t>(s.leg)] = plan.touchdowns[static_cast<std::size_t>(i)].p_WF;
+      seen[stride][static_cast<std::size_t>(s.leg)] = true;
+    }
+  });
+  const double d = cfg.gait.target_distance_m;
+  for (std::size_t leg = 0; leg < 3; ++leg) {  // RL (3) swung before the turn was asked for
+    ASSERT_TRUE(seen[0][leg] && seen[1][leg]) << "leg " << leg;
+    const mpc::Vector3 step = target[1][leg] - target[0][leg];
+    EXPECT_NEAR(step.x(), 0.0, 1e-9) << "leg " << leg;
+    EXPECT_NEAR(step.y(), d, 1e-9) << "leg " << leg;
+  }
+}
+
 TEST(MakeTrackingReferenceTest, StandingReferenceHoldsThePoseAndSharesTheWeight) {
   const config::ControllerConfig& cfg = ShippedConfig();
   config::GaitConfig gait = cfg.gait;
