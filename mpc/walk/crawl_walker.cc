@@ -153,6 +153,8 @@ void CrawlWalker::Walk(double t, const StateVector& x0, const Eigen::Vector2d& d
   if (!direction_B.allFinite()) return;
   const double norm = direction_B.norm();
   direction_B_ = norm > 1e-9 ? Eigen::Vector2d(direction_B / norm) : Eigen::Vector2d::Zero();
+  // A walk whose plan has run out (a stop that finished, or Steps that ceased) starts afresh.
+  if (walking_ && t >= planned_end_) walking_ = false;
   if (walking_ && stop_requested_) {
     stop_requested_ = false;  // the stop had not begun: walk on
     return;

@@ -70,7 +70,9 @@ class CrawlWalker {
   void Stand(double t, const StateVector& x0);
   /// Starts a crawl at t from x0 in `direction_B` (a unit vector in the base heading frame, x
   /// forward; it is normalised; a zero vector steps in place; a non-finite one is ignored).
-  /// While walking it changes the direction of the strides planned from then on. Real-time safe.
+  /// While walking it changes the direction of the strides planned from then on; during a stop
+  /// it walks on after the swing in progress; once the plan has run out (a finished stop, or no
+  /// Step for a stride) it starts afresh from x0. Real-time safe.
   void Walk(double t, const StateVector& x0, const Eigen::Vector2d& direction_B);
   /// Finishes the swing in progress (if any), cancels the later ones and moves the base over the
   /// feet to stand; takes effect at the next Step. Real-time safe.

@@ -186,6 +186,25 @@ TEST(CrawlWalkerTest, ANewDirectionTurnsTheNextStride) {
   }
 }
 
+// Walk again after a stop that finished while no Step ran (the daemon stands then): a new
+// crawl from the current state, its first swing half a slot after the request.
+TEST(CrawlWalkerTest, WalkAfterAFinishedStopStartsAfresh) {
+  const config::ControllerConfig& cfg = ShippedConfig();
+  CrawlWalker walker(AliengoCentroidal(), cfg.mpc, cfg.gait);
+  const mpc::StateVector x0 = testing::StandingState();
+  walker.Walk(0.0, x0, Eigen::Vector2d(1.0, 0.0));
+  mpc::StateVector x = RunOnModel(&walker, x0, 0.0, 0.8, [](double) {});
+  walker.Stop();
+  x = RunOnModel(&walker, x, 0.8, 0.99, [](double) {});  // the swing ends at 1.0, unseen
+  walker.Walk(5.3, x, Eigen::Vector2d(1.0, 0.0));
+  RunOnModel(&walker, x, 5.3, 5.4, [](double) {});
+  EXPECT_TRUE(walker.walking());
+  const mpc::ModeSchedule& s = walker.solution().plan.schedule;
+  ASSERT_GT(s.num_swings(), 0);
+  EXPECT_NEAR(s.swing(0).t_liftoff, 5.8, 1e-9);
+  EXPECT_EQ(s.swing(0).leg, walker.settings().first_leg);
+}
+
 TEST(MakeTrackingReferenceTest, StandingReferenceHoldsThePoseAndSharesTheWeight) {
   const config::ControllerConfig& cfg = ShippedConfig();
   config::GaitConfig gait = cfg.gait;
