@@ -6,7 +6,7 @@ target_compile_definitions(surefoot_daemon_testing PRIVATE SUREFOOT_SOURCE_DIR="
 surefoot_target_defaults(surefoot_daemon_testing)
 
 foreach(test wait_free loop_stats rt_thread safety_supervisor rt_cycle lockstep_scheduler
-             rt_scheduler notify daemon options)
+             rt_scheduler notify daemon options sequencer)
   surefoot_add_gtest(daemon_${test}_test SOURCES ${test}_test.cc
     DEPS surefoot_daemon_testing LABELS daemon)
 endforeach()
@@ -26,6 +26,10 @@ add_dependencies(daemon_shm_state_test shm_reader_probe)
 # the pthread lock functions in this binary only).
 surefoot_add_gtest(daemon_rt_alloc_test SOURCES rt_alloc_test.cc
   DEPS surefoot_daemon_testing ${CMAKE_DL_LIBS} LABELS daemon)
+if(TARGET surefoot_sim_daemon)  # the walking cycle needs a robot that walks: the ODE one
+  target_link_libraries(daemon_rt_alloc_test PRIVATE surefoot::sim_daemon)
+  target_compile_definitions(daemon_rt_alloc_test PRIVATE SUREFOOT_WALK_ALLOC_TEST)
+endif()
 
 # The systemd files: installed by `cmake --install`, consistent, the CAN script's behaviour.
 add_test(NAME daemon_systemd_install
