@@ -5,10 +5,12 @@
 /// stride) kept ahead of the SQP's horizon, and one real-time SQP iteration per call.
 ///
 /// Each leg's slot (a quarter stride) starts with a four-leg stance in which the base reference
-/// shifts so that the CoM is at least CrawlWalkerSettings::com_margin_m inside the support
-/// triangle of the three other feet, then the leg swings while the base holds there. The
-/// support-polygon constraint of the problem (ProbingSpec) is set on the leg that swings next,
-/// from the start of its slot's shift to its touch-down. Stance feet are referenced where the
+/// makes the smallest shift (from its linear progress along the stride) that puts the CoM
+/// CrawlWalkerSettings::com_margin_m inside the support triangle of the three other feet, then
+/// the leg swings while the base holds there. The support-polygon constraint of the problem
+/// (ProbingSpec) is set on the leg that swings next, from support_polygon_lead_s before its
+/// lift-off to its touch-down; with the paper's barrier (mu 100) it dominates the base tracking
+/// there and holds the CoM near the triangle's middle. Stance feet are referenced where the
 /// state x0 puts them (so the MPC's stance references follow where the feet really landed);
 /// touch-down targets are the nominal footholds under each stride's target base pose.
 
@@ -68,7 +70,9 @@ class CrawlWalker {
   void Stand(double t, const StateVector& x0);
   /// Starts a crawl at t from x0 in `direction_B` (a unit vector in the base heading frame, x
   /// forward; it is normalised; a zero vector steps in place; a non-finite one is ignored).
-  /// While walking it changes the direction of the strides planned from then on. Real-time safe.
+  /// While walking it changes the direction of the strides planned from then on; during a stop
+  /// it walks on after the swing in progress; once the plan has run out (a finished stop, or no
+  /// Step for a stride) it starts afresh from x0. Real-time safe.
   void Walk(double t, const StateVector& x0, const Eigen::Vector2d& direction_B);
   /// Finishes the swing in progress (if any), cancels the later ones and moves the base over the
   /// feet to stand; takes effect at the next Step. Real-time safe.
