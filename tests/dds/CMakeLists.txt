@@ -62,4 +62,17 @@ if(TARGET surefootd)
        "set_tests_properties(\${surefootd_dds_test_TESTS} PROPERTIES LABELS \"dds;daemon\")\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
                ${CMAKE_CURRENT_BINARY_DIR}/surefootd_dds_test_labels.cmake)
+  # The same with DDS Security on: the test PKI, the operator, monitor, rogue and no identity.
+  surefoot_add_gtest(surefootd_security_test
+    SOURCES surefootd_security_test.cc
+    DEPS surefoot::dds surefoot::daemon
+    LABELS dds)
+  target_compile_definitions(surefootd_security_test PRIVATE SUREFOOTD="$<TARGET_FILE:surefootd>"
+                                                           SUREFOOTCTL="$<TARGET_FILE:surefootctl>"
+                                                           SUREFOOT_TEST_PKI="${SUREFOOT_TEST_PKI}")
+  add_dependencies(surefootd_security_test surefootd surefootctl dds_test_pki)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/surefootd_security_test_labels.cmake
+       "set_tests_properties(\${surefootd_security_test_TESTS} PROPERTIES LABELS \"dds;daemon\")\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+               ${CMAKE_CURRENT_BINARY_DIR}/surefootd_security_test_labels.cmake)
 endif()

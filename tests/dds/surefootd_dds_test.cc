@@ -18,7 +18,6 @@
 #include <cstdlib>
 #include <memory>
 #include <optional>
-#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -27,6 +26,7 @@
 #include "daemon/shm_state.h"
 #include "tests/dds/child_process.h"
 #include "tests/dds/dds_test_env.h"
+#include "tests/dds/surefootd_harness.h"
 #include "tests/dds/test_operator.h"
 
 namespace surefoot {
@@ -36,33 +36,13 @@ using std::chrono::milliseconds;
 using std::chrono::seconds;
 using testing::ChildProcess;
 using testing::ChildResult;
+using testing::Contains;
+using testing::Eventually;
+using testing::JsonField;
 using testing::RunProgram;
 
 const std::string kSurefootd = SUREFOOTD;
 const std::string kSurefootctl = SUREFOOTCTL;
-
-bool Contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
-// The string or number value of "key" in a one-line JSON object ("" if absent).
-std::string JsonField(const std::string& json, const std::string& key) {
-  std::smatch match;
-  if (std::regex_search(json, match, std::regex("\"" + key + "\":(\"([^\"]*)\"|[^,}]*)"))) {
-    return match[2].matched ? match[2].str() : match[1].str();
-  }
-  return "";
-}
-
-template <typename Predicate>
-bool Eventually(Predicate done, std::chrono::nanoseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(milliseconds(20));
-  }
-  return true;
-}
 
 // surefootd on the flat scenario with its own robot name and state segment.
 class SurefootdTest : public ::testing::Test {
@@ -70,10 +50,8 @@ class SurefootdTest : public ::testing::Test {
   void SetUp() override {
     robot_ = dds::testing::UniqueRobotName("surefootd");
     segment_name_ = "/surefoot-test-dds-" + std::to_string(getpid());
-    daemon_ = std::make_unique<ChildProcess>(std::vector<std::string>{
-        kSurefootd, "--hal", "sim", "--scenario", "config/scenarios/flat.yaml", "--robot",
-        robot_, "--state-segment", segment_name_, "--rt-priority", "0", "--rt-cpu", "-1",
-        "--mpc-priority", "0", "--mpc-cpu", "-1", "--no-lock-memory"});
+    daemon_ = std::make_unique<ChildProcess>(
+        testing::SurefootdSimArgs(kSurefootd, robot_, segment_name_));
     ASSERT_TRUE(Eventually([this] { return Status().exit_code == 0; }, seconds(10)))
         << "surefootd did not answer:\n" << Log();
     segment_.emplace(segment_name_);
