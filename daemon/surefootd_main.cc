@@ -21,6 +21,7 @@
 #include "daemon/options.h"
 #include "daemon/signals.h"
 #include "hal/hardware.h"
+#include "idl/dds_entities.h"
 #include "model/robot_model.h"
 #include "sim/paced_sim_hardware.h"
 #include "sim/scenario.h"
@@ -48,6 +49,22 @@ struct SimBackend {
   sim::Simulation simulation;
   sim::PacedSimHardware hardware;
 };
+
+// The bridge, or an error that names the settings to check: Cyclone's own message (printed
+// above ours) does not say which variable is wrong.
+std::unique_ptr<DdsBridge> MakeBridge(const BridgeConfig& config, BridgeHooks hooks) {
+  try {
+    return std::make_unique<DdsBridge>(config, std::move(hooks));
+  } catch (const dds::DdsError& error) {
+    throw std::runtime_error(
+        std::string(error.what()) +
+        (error.code() == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY
+             ? " (this DDS identity's permissions do not allow the daemon's topics: run surefootd "
+               "with SUREFOOT_DDS_IDENTITY=daemon, docs/dds-security.md)"
+             : " (check CYCLONEDDS_URI and, with DDS Security, SUREFOOT_DDS_PKI and "
+               "SUREFOOT_DDS_IDENTITY; Cyclone's own message is above)"));
+  }
+}
 
 int Main(int argc, char** argv) {
   const Options options = ParseOptions(argc, argv);
@@ -95,14 +112,15 @@ int Main(int argc, char** argv) {
   bridge_config.telemetry_rate_hz = options.telemetry_rate_hz;
   bridge_config.limits.locomotion = false;  // no locomotion controller yet: walks are refused
   // Before the hardware is activated: a DDS or security misconfiguration stops us here.
-  DdsBridge bridge(bridge_config, DaemonBridgeHooks(daemon, &commands));
+  const std::unique_ptr<DdsBridge> bridge =
+      MakeBridge(bridge_config, DaemonBridgeHooks(daemon, &commands));
   daemon.Start();
-  bridge.Start();
+  bridge->Start();
   std::fprintf(stderr, "surefootd: running with --hal %s, config %s%s%s; robot '%s' on DDS\n",
                options.hal.c_str(), options.config_dir.c_str(), sim ? ", scenario " : "",
                sim ? options.scenario.c_str() : "", options.robot.c_str());
   const int code = daemon.RunUntilSignal(signals);
-  bridge.Stop();
+  bridge->Stop();
 #if SUREFOOT_HAVE_HAL_CAN
   // The threads have stopped: the counters are safe to read here.
   for (std::size_t b = 0; can_hardware != nullptr && b < robot.buses.size(); ++b) {

@@ -6,6 +6,9 @@
 // "operator" (a certificate of another CA). Raw writers of the test's own keep writing commands
 // whether matched or not, to show that an unauthorised participant's commands never arrive.
 //
+// And surefootd started with an identity other than daemon, or one without files, stops at
+// start-up naming the setting to check.
+//
 // What reaches the daemon is read from its log (surefootd's bridge logs one line per command it
 // takes, accepted or refused) and from its shared-memory segment (the rt loop's mode).
 
@@ -232,6 +235,33 @@ TEST_F(SecureSurefootdTest, MonitorWatchesTheOperatorsStand) {
     if (JsonField(line, "type") == "telemetry" && JsonField(line, "mode") == "STANDING") ++standing;
   }
   EXPECT_EQ(standing, 3) << watch.out;
+}
+
+// surefootd with another identity than daemon, or none the PKI has, stops at start-up and says
+// which setting to check.
+ChildResult RunSurefootdAs(const Identity& who) {
+  const std::string robot = dds::testing::UniqueRobotName("misconfigured");
+  return RunProgram(testing::SurefootdSimArgs(kSurefootd, robot, "/surefoot-test-sec-bad-" +
+                                                                     std::to_string(getpid())),
+                    seconds(20), who.Environment());
+}
+
+TEST(SurefootdSecurityConfigTest, TheMonitorIdentityStopsTheDaemonNamingTheDaemonIdentity) {
+  const ChildResult result = RunSurefootdAs(kMonitor);
+  EXPECT_EQ(result.exit_code, 1) << result.err;
+  EXPECT_TRUE(Contains(result.err, "Not Allowed By Security (this DDS identity's permissions do not "
+                                   "allow the daemon's topics: run surefootd with "
+                                   "SUREFOOT_DDS_IDENTITY=daemon"))
+      << result.err;
+}
+
+TEST(SurefootdSecurityConfigTest, AnIdentityWithoutFilesStopsTheDaemonNamingTheSettings) {
+  const ChildResult result = RunSurefootdAs(Identity{"nobody"});
+  EXPECT_EQ(result.exit_code, 1) << result.err;
+  EXPECT_TRUE(Contains(result.err, (kPki / "nobody" / "cert.pem").string())) << result.err;
+  EXPECT_TRUE(Contains(result.err, "dds_create_participant failed: Error (check CYCLONEDDS_URI and, "
+                                   "with DDS Security, SUREFOOT_DDS_PKI and SUREFOOT_DDS_IDENTITY"))
+      << result.err;
 }
 
 }  // namespace
