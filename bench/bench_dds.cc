@@ -8,6 +8,9 @@
 //   BM_CommandToRtThread operator's stand -> the rt loop took it (DaemonState::applied_intent),
 //                        through the supervisor thread at 50 Hz (and 250 Hz), on the daemon's
 //                        real RtScheduler over FakeHardware (tests/dds/rt_wiring.h);
+//   BM_CommandToRtThreadDaemon  the same through surefootd's own wiring: the Daemon (its
+//                        Sequencer on the supervisor thread at the default 50 Hz) and
+//                        DaemonBridgeHooks, over FakeHardware;
 //   BM_EStopToRtThread   operator's e-stop -> latched by the rt loop (RequestEStop path).
 // Latencies: p50/p99/max counters in microseconds over all iterations.
 //   build/release/bench/bench_dds --benchmark_counters_tabular=true
@@ -27,6 +30,8 @@
 #include "daemon/dds_bridge.h"
 #include "idl/dds_topics.h"
 #if SUREFOOT_BENCH_RT_WIRING
+#include "daemon/bridge_wiring.h"
+#include "daemon/daemon.h"
 #include "tests/dds/rt_wiring.h"
 #endif
 
@@ -243,6 +248,45 @@ void BM_CommandToRtThread(benchmark::State& state) {
   ReportLatencies(state, us);
 }
 BENCHMARK(BM_CommandToRtThread)->Arg(50)->Arg(250)->UseManualTime()->Iterations(300)->Unit(benchmark::kMicrosecond);
+
+void BM_CommandToRtThreadDaemon(benchmark::State& state) {
+  daemon::testing::FakeHardware hardware(daemon::testing::LyingPose());
+  daemon::TripleBuffer<daemon::ValidatedCommand> commands;
+  const daemon::DaemonConfig config = daemon::testing::TestDaemonConfig();
+  daemon::Daemon rt(hardware, daemon::testing::TestRobotConfig(),
+                    daemon::testing::TestControllerConfig(), config, {}, &commands);
+  rt.Start();
+  auto applied_intent = [&rt] {
+    daemon::DaemonState s;
+    rt.scheduler().ReadState(&s);
+    return s.applied_intent;
+  };
+  // Destroyed before `rt`: the bridge's hooks point into it.
+  Setup setup(10.0, "bench-daemon", daemon::DaemonBridgeHooks(rt, &commands));
+  if (!setup.commands.WaitForReaders(1, seconds(10))) {
+    state.SkipWithError("the bridge's command reader did not match");
+    return;
+  }
+  std::vector<double> us;
+  std::mt19937 random(3);
+  const auto supervisor_period = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(1.0 / config.supervisor_rate_hz));
+  for (auto _ : state) {
+    SleepRandomPhase(random, supervisor_period);
+    const std::uint64_t before = applied_intent();
+    const auto start = Clock::now();
+    setup.commands.Write(setup.Stand());
+    if (!SpinUntil([&] { return applied_intent() > before; }, seconds(2))) {
+      state.SkipWithError("the rt loop did not take the command");
+      return;
+    }
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    state.SetIterationTime(elapsed);
+    us.push_back(elapsed * 1e6);
+  }
+  ReportLatencies(state, us);
+}
+BENCHMARK(BM_CommandToRtThreadDaemon)->UseManualTime()->Iterations(300)->Unit(benchmark::kMicrosecond);
 
 void BM_EStopToRtThread(benchmark::State& state) {
   daemon::testing::RtRig rig;
