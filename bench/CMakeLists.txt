@@ -34,6 +34,12 @@ if(TARGET surefoot_dds_bridge)
     target_link_libraries(bench_dds PRIVATE surefoot_daemon_testing surefoot::daemon_dds)
     target_compile_definitions(bench_dds PRIVATE SUREFOOT_BENCH_RT_WIRING=1)
   endif()
+  # The secure variants use the DDS Security test PKI that tests/dds makes.
+  if(TARGET dds_test_pki)
+    get_target_property(pki dds_test_pki SUREFOOT_PKI_DIR)
+    target_compile_definitions(bench_dds PRIVATE SUREFOOT_BENCH_PKI="${pki}")
+    add_dependencies(bench_dds dds_test_pki)
+  endif()
 endif()
 
 # sim: real-time factor of the plank scenario with the robot standing (QuickStep and dWorldStep).

@@ -12,6 +12,10 @@
 //                        Sequencer on the supervisor thread at the default 50 Hz) and
 //                        DaemonBridgeHooks, over FakeHardware;
 //   BM_EStopToRtThread   operator's e-stop -> latched by the rt loop (RequestEStop path).
+//   ...Secure            BM_CommandToHandoff, BM_CommandRoundTrip and BM_TelemetryRate/1000
+//                        with DDS Security on both sides (config/dds/cyclonedds-security.xml,
+//                        the build's test PKI: daemon and operator identities; encrypted data,
+//                        signed messages), where the build made the PKI (tests/dds).
 // Latencies: p50/p99/max counters in microseconds over all iterations.
 //   build/release/bench/bench_dds --benchmark_counters_tabular=true
 
@@ -49,14 +53,31 @@ std::string ExternalDomain(const std::string& base) {
   return base + ",<Domain Id=\"any\"><Discovery><ExternalDomainId>0</ExternalDomainId></Discovery></Domain>";
 }
 
+enum class Security { kOff, kOn };
+
+// A domain's configuration: CYCLONEDDS_URI on the external domain, with kOn the shipped security
+// configuration and `identity` of the test PKI (Cyclone expands the two variables when the
+// domain is created, right after this returns).
+std::string DomainConfig(Security security, [[maybe_unused]] const char* identity) {
+  const std::string base = ExternalDomain(std::getenv("CYCLONEDDS_URI"));
+  if (security == Security::kOff) return base;
+#ifdef SUREFOOT_BENCH_PKI
+  setenv("SUREFOOT_DDS_PKI", SUREFOOT_BENCH_PKI, 1);
+  setenv("SUREFOOT_DDS_IDENTITY", identity, 1);
+  return base + ",file://" SUREFOOT_SOURCE_DIR "/config/dds/cyclonedds-security.xml";
+#else
+  std::abort();  // the secure benchmarks are only registered with a PKI
+#endif
+}
+
 // A bridge in its own domain with a standing robot (or the given hooks), and an operator in
 // another.
 struct Setup {
   Setup(double telemetry_rate_hz, const std::string& robot_name,
-        std::optional<daemon::BridgeHooks> hooks = std::nullopt)
+        std::optional<daemon::BridgeHooks> hooks = std::nullopt, Security security = Security::kOff)
       : config(MakeConfig(telemetry_rate_hz, robot_name)),
-        daemon_domain(11, ExternalDomain(std::getenv("CYCLONEDDS_URI"))),
-        operator_domain(12, ExternalDomain(std::getenv("CYCLONEDDS_URI"))),
+        daemon_domain(11, DomainConfig(security, "daemon")),
+        operator_domain(12, DomainConfig(security, "operator")),
         bridge(Config(), hooks ? *hooks : Hooks()),
         participant(operator_domain.id()),
         command_topic(participant),
@@ -122,8 +143,8 @@ void ReportLatencies(benchmark::State& state, std::vector<double>& us) {
   state.counters["max_us"] = us.back();
 }
 
-void BM_CommandToHandoff(benchmark::State& state) {
-  Setup setup(10.0, "bench-handoff");
+void CommandToHandoff(benchmark::State& state, Security security) {
+  Setup setup(10.0, "bench-handoff", std::nullopt, security);
   if (!setup.commands.WaitForReaders(1, seconds(10))) {
     state.SkipWithError("the bridge's command reader did not match");
     return;
@@ -146,10 +167,11 @@ void BM_CommandToHandoff(benchmark::State& state) {
   }
   ReportLatencies(state, us);
 }
+void BM_CommandToHandoff(benchmark::State& state) { CommandToHandoff(state, Security::kOff); }
 BENCHMARK(BM_CommandToHandoff)->UseManualTime()->Iterations(2000)->Unit(benchmark::kMicrosecond);
 
-void BM_CommandRoundTrip(benchmark::State& state) {
-  Setup setup(10.0, "bench-roundtrip");
+void CommandRoundTrip(benchmark::State& state, Security security) {
+  Setup setup(10.0, "bench-roundtrip", std::nullopt, security);
   if (!setup.commands.WaitForReaders(1, seconds(10)) || !setup.replies.WaitForWriters(1, seconds(10))) {
     state.SkipWithError("the bridge did not match");
     return;
@@ -173,11 +195,12 @@ void BM_CommandRoundTrip(benchmark::State& state) {
   }
   ReportLatencies(state, us);
 }
+void BM_CommandRoundTrip(benchmark::State& state) { CommandRoundTrip(state, Security::kOff); }
 BENCHMARK(BM_CommandRoundTrip)->UseManualTime()->Iterations(2000)->Unit(benchmark::kMicrosecond);
 
-void BM_TelemetryRate(benchmark::State& state) {
+void TelemetryRate(benchmark::State& state, Security security) {
   const double rate = static_cast<double>(state.range(0));
-  Setup setup(rate, "bench-telemetry-" + std::to_string(state.range(0)));
+  Setup setup(rate, "bench-telemetry-" + std::to_string(state.range(0)), std::nullopt, security);
   if (!setup.telemetry.WaitForWriters(1, seconds(10))) {
     state.SkipWithError("the bridge's telemetry writer did not match");
     return;
@@ -202,7 +225,17 @@ void BM_TelemetryRate(benchmark::State& state) {
     state.counters["late_ticks"] = static_cast<double>(setup.bridge.stats().telemetry_late);
   }
 }
+void BM_TelemetryRate(benchmark::State& state) { TelemetryRate(state, Security::kOff); }
 BENCHMARK(BM_TelemetryRate)->Arg(50)->Arg(250)->Arg(1000)->Iterations(1)->Unit(benchmark::kSecond);
+
+#ifdef SUREFOOT_BENCH_PKI
+void BM_CommandToHandoffSecure(benchmark::State& state) { CommandToHandoff(state, Security::kOn); }
+BENCHMARK(BM_CommandToHandoffSecure)->UseManualTime()->Iterations(2000)->Unit(benchmark::kMicrosecond);
+void BM_CommandRoundTripSecure(benchmark::State& state) { CommandRoundTrip(state, Security::kOn); }
+BENCHMARK(BM_CommandRoundTripSecure)->UseManualTime()->Iterations(2000)->Unit(benchmark::kMicrosecond);
+void BM_TelemetryRateSecure(benchmark::State& state) { TelemetryRate(state, Security::kOn); }
+BENCHMARK(BM_TelemetryRateSecure)->Arg(1000)->Iterations(1)->Unit(benchmark::kSecond);
+#endif
 
 #if SUREFOOT_BENCH_RT_WIRING
 // Sleeps a random part of `period` (seeded): a command then meets the loops at every phase, not

@@ -27,6 +27,7 @@ add_custom_command(
   DEPENDS ${SUREFOOT_SOURCE_ROOT}/scripts/dds-security-pki.sh
   COMMENT "Making the DDS Security test PKI")
 add_custom_target(dds_test_pki DEPENDS ${SUREFOOT_TEST_PKI}/governance.p7s)
+set_target_properties(dds_test_pki PROPERTIES SUREFOOT_PKI_DIR ${SUREFOOT_TEST_PKI})  # bench_dds
 surefoot_add_gtest(dds_security_test
   SOURCES dds_security_test.cc
   DEPS surefoot::dds_bridge
