@@ -110,7 +110,12 @@ int Main(int argc, char** argv) {
   BridgeConfig bridge_config;
   bridge_config.robot = options.robot;
   bridge_config.telemetry_rate_hz = options.telemetry_rate_hz;
-  bridge_config.limits.locomotion = false;  // no locomotion controller yet: walks are refused
+  bridge_config.limits.locomotion = true;  // the crawl MPC (Locomotion) on the mpc thread
+  bridge_config.limits.probing = false;    // no probing state machine yet: walk --no-probe only
+  // The crawl walks at the gait's pace (one target distance per stride) and does not turn.
+  bridge_config.limits.max_speed =
+      controller.gait.target_distance_m / controller.gait.stride_duration_s * (1.0 + 1e-9);
+  bridge_config.limits.max_yaw_rate = 0.0;
   // Before the hardware is activated: a DDS or security misconfiguration stops us here.
   const std::unique_ptr<DdsBridge> bridge =
       MakeBridge(bridge_config, DaemonBridgeHooks(daemon, &commands));
