@@ -27,6 +27,7 @@ add_custom_command(
   DEPENDS ${SUREFOOT_SOURCE_ROOT}/scripts/dds-security-pki.sh
   COMMENT "Making the DDS Security test PKI")
 add_custom_target(dds_test_pki DEPENDS ${SUREFOOT_TEST_PKI}/governance.p7s)
+set_target_properties(dds_test_pki PROPERTIES SUREFOOT_PKI_DIR ${SUREFOOT_TEST_PKI})  # bench_dds
 surefoot_add_gtest(dds_security_test
   SOURCES dds_security_test.cc
   DEPS surefoot::dds_bridge
@@ -62,4 +63,17 @@ if(TARGET surefootd)
        "set_tests_properties(\${surefootd_dds_test_TESTS} PROPERTIES LABELS \"dds;daemon\")\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
                ${CMAKE_CURRENT_BINARY_DIR}/surefootd_dds_test_labels.cmake)
+  # The same with DDS Security on: the test PKI, the operator, monitor, rogue and no identity.
+  surefoot_add_gtest(surefootd_security_test
+    SOURCES surefootd_security_test.cc
+    DEPS surefoot::dds surefoot::daemon
+    LABELS dds)
+  target_compile_definitions(surefootd_security_test PRIVATE SUREFOOTD="$<TARGET_FILE:surefootd>"
+                                                           SUREFOOTCTL="$<TARGET_FILE:surefootctl>"
+                                                           SUREFOOT_TEST_PKI="${SUREFOOT_TEST_PKI}")
+  add_dependencies(surefootd_security_test surefootd surefootctl dds_test_pki)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/surefootd_security_test_labels.cmake
+       "set_tests_properties(\${surefootd_security_test_TESTS} PROPERTIES LABELS \"dds;daemon\")\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+               ${CMAKE_CURRENT_BINARY_DIR}/surefootd_security_test_labels.cmake)
 endif()
