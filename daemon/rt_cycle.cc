@@ -199,7 +199,10 @@ void RtCycle::UpdateWalk(std::chrono::nanoseconds now) {
     EndWalk(false);  // stopped: the plan has no swing left
     return;
   }
-  wbc::MakeTrackingReference(locomotion_->centroidal_model(), *solution, t, &track_reference_);
+  // With the estimate: a swing foot that touches down a little early is put in stance.
+  wbc::MakeTrackingReference(locomotion_->centroidal_model(), *solution, t,
+                             wbc::TrackingReferenceSettings{}, &balance_.estimate(),
+                             &track_reference_);
   wbc::BalanceModes& modes = balance_.modes();
   modes.SetTrackingReference(track_reference_);
   if (modes.mode() != wbc::WbcMode::kTrack) modes.RequestTrack();
