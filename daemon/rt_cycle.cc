@@ -82,9 +82,10 @@ void RtCycle::Apply(Request request, std::chrono::nanoseconds now) {
       state_.mode = ControlMode::kDamping;
       break;
     case Request::kStand:
-      // From damping: no torque is commanded yet, so the feed-forward ramps in from zero.
-      if (!up && stand_up_.Start(state_.measured, nominal_stance_, stand_up_duration_, now,
-                                 JointArray{}, feed_forward_.stance)) {
+      // From damping: no torque is commanded yet, so the feed-forward ramps in from zero. A
+      // robot lying down gets its feet under its hips (the sit pose) first.
+      if (!up && stand_up_.StartVia(state_.measured, sit_pose_, nominal_stance_,
+                                    stand_up_duration_, now, JointArray{}, feed_forward_.stance)) {
         state_.mode = ControlMode::kStandingUp;
       }
       break;

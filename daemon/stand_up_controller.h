@@ -50,6 +50,16 @@ class StandUpController {
              std::chrono::nanoseconds duration, std::chrono::nanoseconds now,
              const JointArray& torque_from = {}, const JointArray& torque_to = {});
 
+  /// As Start, but through `via` (rad) when the measured pose is nearer to `via` than to `target`
+  /// (largest joint difference): the first third of `duration` moves to `via` with the feed-forward
+  /// held at `torque_from`, the rest from `via` to `target` with it blended to `torque_to`. The
+  /// stand-up passes through the sit pose this way: a robot lying on its belly with its legs
+  /// splayed first gets its feet under its hips; the joint-space move straight to the stance from
+  /// there tips it over, however slow (tests/sim/emulator_stand_up_test.cc).
+  bool StartVia(const hal::RobotState& measured, const JointArray& via, const JointArray& target,
+                std::chrono::nanoseconds duration, std::chrono::nanoseconds now,
+                const JointArray& torque_from = {}, const JointArray& torque_to = {});
+
   /// Real-time: the PD command of time `now` (kPd, position and velocity along the plan, the
   /// config's kp and kd, the blended feed-forward torque). Precondition: a successful Start.
   void Step(std::chrono::nanoseconds now, hal::RobotCommand* command) const;
@@ -61,11 +71,13 @@ class StandUpController {
   double kp_;
   double kd_;
   JointArray from_{};
+  JointArray via_{};  // equal to from_ when the plan has no via pose
   JointArray to_{};
   JointArray torque_from_{};
   JointArray torque_to_{};
   std::chrono::nanoseconds start_{0};
   std::chrono::nanoseconds duration_{0};
+  std::chrono::nanoseconds via_duration_{0};  // the move to via_; zero: none
 };
 
 }  // namespace surefoot::daemon

@@ -7,7 +7,9 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
+#include <numbers>
 #include <random>
 #include <span>
 #include <sstream>
@@ -33,6 +35,7 @@ namespace can = hal::can;
 
 constexpr nanoseconds kImuPeriod = std::chrono::milliseconds(2);
 constexpr nanoseconds kMaxBacklog = std::chrono::milliseconds(20);
+constexpr nanoseconds kStatusPeriod = std::chrono::seconds(1);
 
 nanoseconds MonotonicNow() {
   timespec now{};
@@ -55,20 +58,106 @@ T ParseNumber(const std::string& flag, const std::string& text) {
   return value;
 }
 
-// One joint's place on the bus.
-struct Motor {
-  int joint = -1;
-  bool enabled = false;
-};
-
 struct Bus {
   std::unique_ptr<can::CanSocket> socket;
-  std::uint32_t host_id = 0;
-  std::array<Motor, 256> motors{};  // by motor id (the reply carries it in one byte)
   std::vector<can::CanFrame> out;
 };
 
+double TiltDeg(const RobotTruth& truth) {
+  return std::acos(std::clamp(truth.X_WB.linear()(2, 2), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+}
+
+double Seconds(nanoseconds t) { return std::chrono::duration<double>(t).count(); }
+
 }  // namespace
+
+model::Vector12 PowerOnPose() {
+  model::Vector12 q;
+  for (int leg = 0; leg < model::kNumLegs; ++leg) q.segment<3>(3 * leg) = model::Vector3(0.0, 1.2, -2.6);
+  return q;
+}
+
+EmulatedMotors::EmulatedMotors(const config::RobotConfig& robot)
+    : robot_(robot), motors_(robot.buses.size()) {
+  for (int j = 0; j < hal::kNumJoints; ++j) {
+    const config::JointConfig& joint = robot_.joints[static_cast<std::size_t>(j)];
+    if (joint.motor_id < 0 || joint.motor_id > 0xFF) {
+      throw std::runtime_error("emulate: joint " + joint.name + ": motor_id " +
+                               std::to_string(joint.motor_id) + " does not fit the reply's byte");
+    }
+    if (joint.bus < 0 || joint.bus >= static_cast<int>(motors_.size())) {
+      throw std::runtime_error("emulate: joint " + joint.name + ": bus " +
+                               std::to_string(joint.bus) + " is not one of robot.yaml's buses");
+    }
+    motors_[static_cast<std::size_t>(joint.bus)][static_cast<std::size_t>(joint.motor_id)].joint = j;
+  }
+}
+
+EmulatedMotors::Handled EmulatedMotors::Handle(std::size_t bus, const can::CanFrame& frame,
+                                               const hal::RobotState& state,
+                                               hal::RobotCommand* command, can::CanFrame* reply) {
+  if (bus >= motors_.size() || frame.extended || frame.remote || frame.id > 0xFF ||
+      motors_[bus][frame.id].joint < 0) {
+    return Handled::kIgnored;
+  }
+  Motor& motor = motors_[bus][frame.id];
+  const auto j = static_cast<std::size_t>(motor.joint);
+  const config::JointConfig& joint = robot_.joints[j];
+  const config::MotorModel& mm = robot_.motor_models[static_cast<std::size_t>(joint.motor_model)];
+  const can::CommandFrame decoded = can::DecodeCommand(frame, mm);
+  if (decoded.status != can::FrameStatus::kOk) return Handled::kIgnored;
+  const double d = joint.direction;
+  const double n = mm.gear_ratio;
+  hal::JointCommand& c = command->joints[j];
+  switch (decoded.special) {
+    case can::SpecialCommand::kEnterMotorMode: motor.enabled = true; break;
+    case can::SpecialCommand::kExitMotorMode: motor.enabled = false; break;
+    case can::SpecialCommand::kSetZero: break;
+    case can::SpecialCommand::kNone:
+      if (motor.enabled) {
+        const can::MotorCommand& m = decoded.command;
+        c.mode = hal::CommandMode::kPd;
+        c.position = d * m.position / n + joint.zero_offset;
+        c.velocity = d * m.velocity / n;
+        c.kp = m.kp * n * n;
+        c.kd = m.kd * n * n;
+        c.torque = d * n * m.torque;
+      }
+      break;
+  }
+  if (!motor.enabled) c = hal::JointCommand{hal::CommandMode::kDamping, 0.0, 0.0, 0.0, 0.0, 0.0};
+  const hal::JointState& js = state.joints[j];
+  can::MotorReply values;
+  values.position = d * (js.position - joint.zero_offset) * n;
+  values.velocity = d * js.velocity * n;
+  values.torque = d * js.torque / n;
+  values.temperature = js.temperature;
+  values.voltage = 24.0;
+  *reply = can::EncodeReply(static_cast<std::uint8_t>(frame.id),
+                            static_cast<std::uint32_t>(robot_.buses[bus].host_id), values, mm,
+                            can::ReplyFormat::kTemperatureError);
+  return decoded.special == can::SpecialCommand::kNone ? Handled::kCommand : Handled::kSpecial;
+}
+
+WallClockPacer::WallClockPacer(nanoseconds sim_start, nanoseconds wall_start,
+                               nanoseconds max_backlog)
+    : origin_(wall_start - sim_start), max_backlog_(max_backlog) {
+  if (max_backlog.count() <= 0) std::abort();  // a programmer error
+}
+
+bool WallClockPacer::StepDue(nanoseconds sim, nanoseconds dt, nanoseconds wall) {
+  const nanoseconds backlog = wall - origin_ - sim;
+  if (backlog > max_backlog_) {
+    // Too far behind to catch up by stepping faster: let the simulated time lag instead.
+    origin_ += backlog - max_backlog_;
+    behind_ += backlog - max_backlog_;
+  }
+  return sim + dt <= wall - origin_;
+}
+
+nanoseconds WallClockPacer::Until(nanoseconds sim, nanoseconds dt, nanoseconds wall) const {
+  return std::max(nanoseconds::zero(), origin_ + sim + dt - wall);
+}
 
 EmulateOptions ParseEmulateArguments(const std::vector<std::string>& args) {
   EmulateOptions options;
@@ -122,11 +211,7 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
   const Scenario scenario = LoadScenario(options.scenario);
   const model::RobotModel model = model::RobotModel::LoadFromFile(robot.urdf);
   // The robot lies crouched at the start, as after power-on: the daemon stands it up.
-  model::Vector12 q_crouch;
-  for (int leg = 0; leg < model::kNumLegs; ++leg) {
-    q_crouch.segment<3>(3 * leg) = model::Vector3(0.0, 1.2, -2.6);
-  }
-  Simulation sim(model, sim_config, scenario.terrain, scenario.start, q_crouch, options.seed);
+  Simulation sim(model, sim_config, scenario.terrain, scenario.start, PowerOnPose(), options.seed);
   SimHardware& hardware = sim.hardware();
   if (hardware.Init() != hal::TransitionStatus::kOk ||
       hardware.Configure() != hal::TransitionStatus::kOk ||
@@ -139,21 +224,13 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
   for (hal::JointCommand& joint : command.joints) joint.mode = hal::CommandMode::kDamping;
   hardware.Write(command);
 
+  EmulatedMotors motors(robot);
   std::vector<Bus> buses(robot.buses.size());
   for (std::size_t b = 0; b < buses.size(); ++b) {
     can::SocketOptions socket_options;
     socket_options.error_frames = false;
     buses[b].socket = std::make_unique<can::CanSocket>(options.interfaces[b], socket_options);
-    buses[b].host_id = static_cast<std::uint32_t>(robot.buses[b].host_id);
     buses[b].out.reserve(256);
-  }
-  for (int j = 0; j < hal::kNumJoints; ++j) {
-    const config::JointConfig& joint = robot.joints[static_cast<std::size_t>(j)];
-    if (joint.motor_id > 0xFF) {
-      throw std::runtime_error("emulate: joint " + joint.name + ": motor_id " +
-                               std::to_string(joint.motor_id) + " does not fit the reply's byte");
-    }
-    buses[static_cast<std::size_t>(joint.bus)].motors[static_cast<std::size_t>(joint.motor_id)].joint = j;
   }
   std::vector<pollfd> fds;
   for (const Bus& bus : buses) fds.push_back(pollfd{bus.socket->fd(), POLLIN, 0});
@@ -170,7 +247,12 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
   std::uint8_t imu_counter = 0;
   const nanoseconds dt = std::chrono::duration_cast<nanoseconds>(
       std::chrono::duration<double>(sim.world().dt()));
-  nanoseconds origin = MonotonicNow() - sim.world().time();
+  const nanoseconds ready_wall = MonotonicNow();
+  const nanoseconds ready_sim = sim.world().time();
+  WallClockPacer pacer(ready_sim, ready_wall, kMaxBacklog);
+  nanoseconds status_wall = ready_wall;
+  nanoseconds status_sim = ready_sim;
+  bool warned_slow = false;
   log << "surefoot-sim emulate: ready: " << buses.size() << " buses, scenario " << scenario.name
       << std::endl;
 
@@ -207,7 +289,7 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
     seen_toggles = now_toggles;
 
     // Sleep until a frame comes or the next physics step is due.
-    const nanoseconds due = origin + sim.world().time() + dt - MonotonicNow();
+    const nanoseconds due = pacer.Until(sim.world().time(), dt, MonotonicNow());
     const std::int64_t wait_ns = std::clamp<std::int64_t>(due.count(), 0, 5000000);
     const timespec timeout{0, static_cast<long>(wait_ns)};
     ppoll(fds.data(), static_cast<nfds_t>(fds.size()), &timeout, nullptr);
@@ -221,51 +303,14 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
         if (got.count == 0) break;
         counters.frames_received += got.count;
         for (std::size_t i = 0; i < got.count; ++i) {
-          const can::CanFrame& frame = rx[i];
-          if (frame.extended || frame.remote || frame.id > 0xFF || bus.motors[frame.id].joint < 0) {
-            ++counters.ignored;
-            continue;
+          can::CanFrame reply;
+          switch (motors.Handle(b, rx[i], state, &command, &reply)) {
+            case EmulatedMotors::Handled::kIgnored: ++counters.ignored; continue;
+            case EmulatedMotors::Handled::kCommand: ++counters.commands; break;
+            case EmulatedMotors::Handled::kSpecial: ++counters.specials; break;
           }
-          Motor& motor = bus.motors[frame.id];
-          const auto j = static_cast<std::size_t>(motor.joint);
-          const config::JointConfig& joint = robot.joints[j];
-          const config::MotorModel& mm = robot.motor_models[static_cast<std::size_t>(joint.motor_model)];
-          const can::CommandFrame decoded = can::DecodeCommand(frame, mm);
-          if (decoded.status != can::FrameStatus::kOk) {
-            ++counters.ignored;
-            continue;
-          }
-          const double d = joint.direction;
-          const double n = mm.gear_ratio;
-          hal::JointCommand& c = command.joints[j];
-          switch (decoded.special) {
-            case can::SpecialCommand::kEnterMotorMode: motor.enabled = true; ++counters.specials; break;
-            case can::SpecialCommand::kExitMotorMode: motor.enabled = false; ++counters.specials; break;
-            case can::SpecialCommand::kSetZero: ++counters.specials; break;
-            case can::SpecialCommand::kNone:
-              ++counters.commands;
-              if (motor.enabled) {
-                const can::MotorCommand& m = decoded.command;
-                c.mode = hal::CommandMode::kPd;
-                c.position = d * m.position / n + joint.zero_offset;
-                c.velocity = d * m.velocity / n;
-                c.kp = m.kp * n * n;
-                c.kd = m.kd * n * n;
-                c.torque = d * n * m.torque;
-              }
-              break;
-          }
-          if (!motor.enabled) c = hal::JointCommand{hal::CommandMode::kDamping, 0.0, 0.0, 0.0, 0.0, 0.0};
           changed = true;
-          const hal::JointState& js = state.joints[j];
-          can::MotorReply reply;
-          reply.position = d * (js.position - joint.zero_offset) * n;
-          reply.velocity = d * js.velocity * n;
-          reply.torque = d * js.torque / n;
-          reply.temperature = js.temperature;
-          reply.voltage = 24.0;
-          send(b, can::EncodeReply(static_cast<std::uint8_t>(frame.id), bus.host_id, reply, mm,
-                                   can::ReplyFormat::kTemperatureError));
+          send(b, reply);
           ++counters.replies_sent;
         }
       }
@@ -273,21 +318,12 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
     if (changed) hardware.Write(command);
     flush();  // the replies go out before any physics runs, as a motor answers at once
 
-    // Physics up to the wall clock: the motors execute the commands latched so far.
-    // One physics step at a time between socket reads, so that a reply never waits for a batch
-    // of steps; a machine too slow for real time drops the backlog instead.
-    nanoseconds target = MonotonicNow() - origin;
-    if (target - sim.world().time() > kMaxBacklog) {
-      const nanoseconds excess = target - sim.world().time() - kMaxBacklog;
-      origin += excess;
-      counters.dropped_sim_time_s += std::chrono::duration<double>(excess).count();
-      target -= excess;
-    }
-    if (sim.world().time() + dt <= target) {
+    // Physics up to the wall clock: the motors execute the commands latched so far. One physics
+    // step at a time between socket reads, so that a reply never waits for a batch of steps.
+    if (pacer.StepDue(sim.world().time(), dt, MonotonicNow())) {
       sim.Step();
       hardware.Read(&state);
     }
-
 
     if (sim.world().time() >= next_imu) {
       next_imu = sim.world().time() + kImuPeriod;
@@ -302,13 +338,35 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
       ++counters.imu_samples;
     }
     flush();
+
+    const nanoseconds wall = MonotonicNow();
+    if (wall - status_wall >= kStatusPeriod) {
+      const double factor = Seconds(sim.world().time() - status_sim) / Seconds(wall - status_wall);
+      const RobotTruth& truth = sim.robot().truth();
+      log << "surefoot-sim emulate: status: sim " << Seconds(sim.world().time())
+          << " s, real-time factor " << factor << ", behind " << Seconds(pacer.behind())
+          << " s, trunk at " << truth.X_WB.translation().z() << " m, tilt " << TiltDeg(truth)
+          << " deg" << std::endl;
+      if (factor < kSlowRealTimeFactor && !warned_slow) {
+        warned_slow = true;
+        log << "surefoot-sim emulate: warning: the physics runs at " << factor
+            << " x real time here; a controller on the wall clock moves that much faster for the "
+               "emulated robot"
+            << std::endl;
+      }
+      status_wall = wall;
+      status_sim = sim.world().time();
+    }
   }
   const RobotTruth& truth = sim.robot().truth();
   counters.trunk_height_m = truth.X_WB.translation().z();
-  counters.trunk_tilt_deg =
-      std::acos(std::clamp(truth.X_WB.linear()(2, 2), -1.0, 1.0)) * 180.0 / 3.14159265358979;
+  counters.trunk_tilt_deg = TiltDeg(truth);
   hardware.Deactivate();
-  counters.sim_time_s = std::chrono::duration<double>(sim.world().time()).count();
+  counters.sim_time_s = Seconds(sim.world().time());
+  counters.wall_time_s = Seconds(MonotonicNow() - ready_wall);
+  counters.behind_s = Seconds(pacer.behind());
+  counters.real_time_factor =
+      counters.wall_time_s > 0.0 ? Seconds(sim.world().time() - ready_sim) / counters.wall_time_s : 0.0;
   return counters;
 }
 

@@ -60,8 +60,9 @@ int Emulate(const std::vector<std::string>& args) {
               << c.frames_received << " received (" << c.commands << " commands, " << c.specials
               << " mode frames, " << c.ignored << " ignored), " << c.replies_sent << " replies, "
               << c.imu_samples << " IMU samples, " << c.frames_dropped << " dropped, "
-              << c.frames_silenced << " silenced; " << c.dropped_sim_time_s
-              << " s of physics backlog dropped; trunk at " << c.trunk_height_m << " m, tilt "
+              << c.frames_silenced << " silenced; real-time factor " << c.real_time_factor
+              << " over " << c.wall_time_s << " s (" << c.behind_s
+              << " s behind the wall clock); trunk at " << c.trunk_height_m << " m, tilt "
               << c.trunk_tilt_deg << " deg\n";
   } catch (const std::exception& error) {
     std::cerr << "surefoot-sim emulate: " << error.what() << "\n";

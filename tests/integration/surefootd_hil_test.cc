@@ -3,6 +3,12 @@
 // that goes silent makes it damp and report the fault; garbage frames on a bus are counted and
 // ignored; SIGTERM sits the robot down. Timeouts are generous (the VM is several times slower than
 // this machine and has one CPU); nothing here asserts timing.
+//
+// In the TCG VM the emulator's physics runs at 0.1..0.4 x real time (ODE's floating point is
+// emulated): the daemon's stand-up, timed on the wall clock, would reach the robot several times
+// faster than configured, too fast to stand up from the belly. The rig's daemon therefore stands up
+// over kStandUpSeconds of wall time, a few seconds of simulated time even there; the outcome is
+// judged on the emulator's ground truth (its status lines).
 
 #include <signal.h>
 #include <unistd.h>
@@ -14,6 +20,7 @@
 #include <optional>
 #include <regex>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -25,6 +32,8 @@
 #include "daemon/shm_state.h"
 #include "hal/can/can_frame.h"
 #include "hal/can/socket_can.h"
+#include "model/algorithms.h"
+#include "model/robot_model.h"
 #include "tests/daemon/child_process.h"
 #include "tests/daemon/notify_socket.h"
 #include "tests/hal_can/vcan.h"
@@ -38,6 +47,7 @@ using std::chrono::seconds;
 using surefoot::testing::ChildProcess;
 
 const std::vector<std::string> kBuses{"vcan0", "vcan1", "vcan2", "vcan3"};
+constexpr double kStandUpSeconds = 24.0;
 
 #define NEED_ALL_VCAN()                                 \
   do {                                                  \
@@ -67,13 +77,22 @@ double MaxDeviation(const DaemonState& state, const JointArray& pose) {
 fs::path MakeConfig() {
   const fs::path dir = fs::temp_directory_path() / ("surefoot-hil-" + std::to_string(getpid()));
   fs::create_directories(dir);
-  for (const char* file : {"aliengo.urdf", "controller.yaml", "sim.yaml"}) {
+  for (const char* file : {"aliengo.urdf", "sim.yaml"}) {
     fs::copy_file(fs::path("config") / file, dir / file, fs::copy_options::overwrite_existing);
   }
-  std::ifstream in("config/robot.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = std::regex_replace(text.str(), std::regex("interface: can([0-3])"),
+  const auto read = [](const char* path) {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  const std::string controller = read("config/controller.yaml");
+  const std::string slow = std::regex_replace(
+      controller, std::regex("(stand_up:\\s*\\n\\s*duration_s:) [0-9.]+"),
+      "$1 " + std::to_string(kStandUpSeconds));
+  if (slow == controller) throw std::runtime_error("config/controller.yaml: no stand_up.duration_s");
+  std::ofstream(dir / "controller.yaml") << slow;
+  std::string yaml = std::regex_replace(read("config/robot.yaml"), std::regex("interface: can([0-3])"),
                                         "interface: vcan$1");
   // The VM shares one slow CPU between the daemon and the emulator's physics: a reply or IMU
   // sample may come a few cycles late there without the bus being gone (25 cycles = 100 ms).
@@ -81,6 +100,25 @@ fs::path MakeConfig() {
                             "max_missed_replies: 25");
   std::ofstream(dir / "robot.yaml") << yaml;
   return dir;
+}
+
+// The emulator's last status line: its ground truth of the trunk.
+struct Truth {
+  double sim_s = NAN;
+  double height_m = NAN;
+  double tilt_deg = NAN;
+};
+
+std::optional<Truth> LastTruth(const std::string& log) {
+  static const std::regex kStatus(
+      "status: sim ([-0-9.e+]+) s, real-time factor [-0-9.e+a-z]+, behind [-0-9.e+]+ s, "
+      "trunk at ([-0-9.e+]+) m, tilt ([-0-9.e+a-z]+) deg");
+  std::optional<Truth> last;
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), kStatus); it != std::sregex_iterator();
+       ++it) {
+    last = Truth{std::stod((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3])};
+  }
+  return last;
 }
 
 // The emulator and the daemon on the vcan buses; the robot standing once Start returned true.
@@ -128,7 +166,7 @@ class HilRig {
           reader_->Read(&state);
           return state.mode == ControlMode::kStanding || state.safety.damping;
         },
-                    seconds(60)) ||
+                    seconds(30 + static_cast<int>(kStandUpSeconds))) ||
         state.mode != ControlMode::kStanding) {
       return ::testing::AssertionFailure()
              << "not standing: " << ToString(state.mode) << ", faults "
@@ -141,6 +179,18 @@ class HilRig {
     DaemonState state;
     reader_->Read(&state);
     return state;
+  }
+  // A status line of the emulator written after this call (the ground truth of now).
+  std::optional<Truth> FreshTruth() {
+    const std::optional<Truth> before = LastTruth(emulator_->Log());
+    std::optional<Truth> now;
+    Eventually(
+        [&] {
+          now = LastTruth(emulator_->Log());
+          return now && (!before || now->sim_s > before->sim_s);
+        },
+        seconds(20));
+    return now && (!before || now->sim_s > before->sim_s) ? now : std::nullopt;
   }
   ChildProcess& daemon() { return *daemon_; }
   ChildProcess& emulator() { return *emulator_; }
@@ -174,31 +224,43 @@ class HilRig {
   std::optional<ShmStateReader> reader_;
 };
 
-// KNOWN FAILURE, disabled until fixed (see the closing note of issue 4): inside the TCG VM the
-// emulated robot ends on its back although the daemon reports standing. The codec and the
-// direction/offset mapping were checked both ways; the suspect is the emulator's pacing, which drops
-// physics time past a 20 ms backlog so that the wall-clock stand-up reaches the robot as a jump.
-// Run it with --gtest_also_run_disabled_tests.
-TEST(SurefootdHilTest, DISABLED_StandsTheEmulatedRobotUpHoldsItAndSitsDownOnSigterm) {
+TEST(SurefootdHilTest, StandsTheEmulatedRobotUpHoldsItAndSitsDownOnSigterm) {
   NEED_ALL_VCAN();
   HilRig rig({});
   ASSERT_TRUE(rig.Start());
   const config::RobotConfig robot = config::LoadRobotConfig("config/robot.yaml");
-  // Holding: the slow VM may leave the robot swaying a while after the stand-up; it must settle.
-  DaemonState state;
-  Eventually(
-      [&] {
-        state = rig.State();
-        return MaxDeviation(state, robot.nominal_stance) < 0.1 &&
-               std::abs(state.measured.imu.accel_B[2] - 9.81) < 1.0;
-      },
-      seconds(20));
+  const model::RobotModel model = model::RobotModel::LoadFromFile(robot.urdf);
+  const double stand_height =
+      model::CalcStandingHeight(model, model::Vector12(robot.nominal_stance.data()));
+
+  // Stands: the joints at the stance, the trunk upright at the stand height (ground truth).
+  std::optional<Truth> truth = rig.FreshTruth();
+  ASSERT_TRUE(truth) << rig.Logs();
+  EXPECT_LT(truth->tilt_deg, 5.0) << rig.Logs();
+  EXPECT_NEAR(truth->height_m, stand_height, 0.03) << rig.Logs();
+  DaemonState state = rig.State();
   EXPECT_EQ(state.mode, ControlMode::kStanding) << rig.Logs();
-  EXPECT_FALSE(state.safety.damping) << DescribeFaults(state.safety.faults);
   EXPECT_LT(MaxDeviation(state, robot.nominal_stance), 0.1) << rig.Logs();
   EXPECT_TRUE(state.measured.imu.valid);
   EXPECT_NEAR(state.measured.imu.accel_B[2], 9.81, 1.0);
 
+  // Holds: a few seconds later (at least one of simulated time) nothing has changed.
+  const double stood_at = truth->sim_s;
+  ASSERT_TRUE(Eventually(
+      [&] {
+        truth = rig.FreshTruth();
+        return !truth || truth->sim_s > stood_at + 1.0;
+      },
+      seconds(60)));
+  ASSERT_TRUE(truth) << rig.Logs();
+  EXPECT_LT(truth->tilt_deg, 5.0) << rig.Logs();
+  EXPECT_NEAR(truth->height_m, stand_height, 0.03) << rig.Logs();
+  state = rig.State();
+  EXPECT_EQ(state.mode, ControlMode::kStanding) << rig.Logs();
+  EXPECT_FALSE(state.safety.damping) << DescribeFaults(state.safety.faults);
+  EXPECT_LT(MaxDeviation(state, robot.nominal_stance), 0.1) << rig.Logs();
+
+  // SIGTERM: the sit-down, then damping; the daemon exits 0; the robot is down, upright.
   bool saw_sitting = false;
   EXPECT_TRUE(rig.Stop(&saw_sitting)) << rig.Logs();
   EXPECT_TRUE(saw_sitting);
@@ -207,6 +269,10 @@ TEST(SurefootdHilTest, DISABLED_StandsTheEmulatedRobotUpHoldsItAndSitsDownOnSigt
   EXPECT_FALSE(state.safety.damping) << DescribeFaults(state.safety.faults);
   EXPECT_LT(MaxDeviation(state, DaemonConfig{}.sit_pose),
             MaxDeviation(state, robot.nominal_stance));
+  truth = rig.FreshTruth();
+  ASSERT_TRUE(truth) << rig.Logs();
+  EXPECT_LT(truth->height_m, stand_height - 0.1) << rig.Logs();
+  EXPECT_LT(truth->tilt_deg, 10.0) << rig.Logs();
 }
 
 TEST(SurefootdHilTest, ASilentBusMakesTheDaemonDampAndReportTheFault) {

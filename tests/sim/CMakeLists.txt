@@ -43,3 +43,12 @@ surefoot_add_gtest(sim_runner_test
   DEPS surefoot::sim_daemon
   LABELS sim)
 # ---- end simworld ----
+
+# ---- the motor-bus emulator (branch hil2) ----
+if(TARGET surefoot_sim_can)
+  surefoot_add_gtest(sim_can_emulator_test SOURCES can_emulator_test.cc
+    DEPS surefoot::sim_can LABELS sim)
+  surefoot_add_gtest(sim_emulator_stand_up_test SOURCES emulator_stand_up_test.cc
+    DEPS surefoot::sim_can surefoot::sim_daemon LABELS sim)
+endif()
+# ---- end hil2 ----
