@@ -45,3 +45,9 @@ endif()
 if(TARGET surefoot_wbc)
   surefoot_add_benchmark(bench_wbc SOURCES bench_wbc.cc DEPS surefoot::wbc surefoot::estimation)
 endif()
+
+# sim: the motor-bus emulator's round trip, command frame to reply: its frame handling in process,
+# and over vcan0 where it exists.
+if(TARGET surefoot_sim_can)
+  surefoot_add_benchmark(bench_emulator SOURCES bench_emulator.cc DEPS surefoot::sim_can)
+endif()
