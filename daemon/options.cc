@@ -1,6 +1,7 @@
 #include "daemon/options.h"
 
 #include <charconv>
+#include <chrono>
 #include <cstdlib>
 #include <stdexcept>
 #include <string_view>
@@ -33,7 +34,8 @@ double ParseDouble(std::string_view flag, std::string_view text) {
 std::string Usage() {
   return "usage: surefootd [--hal sim|can] [--config DIR] [--scenario FILE] [--rt-priority N]\n"
          "                 [--rt-cpu N] [--mpc-priority N] [--mpc-cpu N] [--state-segment NAME]\n"
-         "                 [--robot NAME] [--telemetry-rate HZ] [--stand] [--no-lock-memory]\n"
+         "                 [--robot NAME] [--telemetry-rate HZ] [--sit-down-s S] [--stand]\n"
+         "                 [--no-lock-memory]\n"
          "                 [--help]\n"
          "  --hal sim|can          robot interface: the ODE world in process, paced by the wall\n"
          "                         clock (default), or the CAN motor bus of robot.yaml\n"
@@ -50,6 +52,7 @@ std::string Usage() {
          "  --robot NAME           the robot's name, its DDS partition (default $SUREFOOT_ROBOT,\n"
          "                         else aliengo)\n"
          "  --telemetry-rate HZ    DDS telemetry samples per second, (0, 1000] (50)\n"
+         "  --sit-down-s S         duration of the controlled sit-down, s, > 0 (2)\n"
          "  --stand                stand up at once after start (default: damp until an\n"
          "                         operator commands `surefootctl stand`)\n"
          "  --no-lock-memory       do not mlockall\n"
@@ -85,7 +88,8 @@ Options ParseOptions(int argc, const char* const* argv) {
                              flag == "--rt-priority" ||
                              flag == "--rt-cpu" || flag == "--mpc-priority" ||
                              flag == "--mpc-cpu" || flag == "--state-segment" ||
-                             flag == "--robot" || flag == "--telemetry-rate";
+                             flag == "--robot" || flag == "--telemetry-rate" ||
+                             flag == "--sit-down-s";
     if (!takes_value) throw std::invalid_argument("unknown option \"" + std::string(flag) + "\"");
     if (i + 1 >= argc) throw std::invalid_argument(std::string(flag) + " needs a value");
     const std::string_view value = argv[++i];
@@ -110,6 +114,13 @@ Options ParseOptions(int argc, const char* const* argv) {
       options.robot = value;
     } else if (flag == "--telemetry-rate") {
       options.telemetry_rate_hz = ParseDouble(flag, value);
+    } else if (flag == "--sit-down-s") {
+      const double seconds = ParseDouble(flag, value);
+      if (!(seconds > 0.0 && seconds <= 600.0)) {
+        throw std::invalid_argument("--sit-down-s " + std::string(value) + ": out of range (0, 600] s");
+      }
+      options.daemon.sit_down_duration = std::chrono::duration_cast<std::chrono::nanoseconds>(
+          std::chrono::duration<double>(seconds));
     } else {
       options.daemon.state_segment = value;
     }

@@ -36,6 +36,7 @@ case "$build" in
 esac
 cache=${SUREFOOT_VM_CACHE:-$build/vcan-vm}
 timeout_s=${SUREFOOT_VM_TIMEOUT:-900}
+cpus=${SUREFOOT_VM_CPUS:-1}
 
 for tool in qemu-system-x86_64 busybox cpio xz dpkg-deb apt-get timeout; do
   command -v "$tool" >/dev/null || die_unavailable "'$tool' is missing (scripts/debian-packages.txt lists its package)"
@@ -197,7 +198,7 @@ trap 'rm -f "$job" "$log"' EXIT
 start_ns=$(date +%s%N)
 set +e
 timeout -k 10 "$timeout_s" qemu-system-x86_64 \
-  -nographic -no-reboot -nic none -m 1024 -smp 1 -cpu max -accel tcg \
+  -nographic -no-reboot -nic none -m 1024 -smp "$cpus" -cpu max -accel tcg \
   -kernel "$kernel_dir/vmlinux" -initrd "$kernel_dir/initramfs.cpio" \
   -append "console=ttyS0 quiet panic=-1 surefoot.job=$job surefoot.build=$build" \
   -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap \

@@ -7,8 +7,8 @@
 // In the TCG VM the emulator's physics runs at 0.1..0.4 x real time (ODE's floating point is
 // emulated): the daemon's stand-up, timed on the wall clock, would reach the robot several times
 // faster than configured, too fast to stand up from the belly. The rig's daemon therefore stands up
-// over kStandUpSeconds of wall time, a few seconds of simulated time even there; the outcome is
-// judged on the emulator's ground truth (its status lines).
+// over kStandUpSeconds and sits down over kSitDownSeconds of wall time, a few seconds of simulated
+// time even there; the outcome is judged on the emulator's ground truth (its status lines).
 
 #include <signal.h>
 #include <unistd.h>
@@ -47,7 +47,8 @@ using std::chrono::seconds;
 using surefoot::testing::ChildProcess;
 
 const std::vector<std::string> kBuses{"vcan0", "vcan1", "vcan2", "vcan3"};
-constexpr double kStandUpSeconds = 24.0;
+constexpr double kStandUpSeconds = 30.0;
+constexpr const char* kSitDownSeconds = "20";
 
 #define NEED_ALL_VCAN()                                 \
   do {                                                  \
@@ -152,6 +153,7 @@ class HilRig {
                                              "--rt-priority", "0", "--rt-cpu", "-1",
                                              "--mpc-priority", "0", "--mpc-cpu", "-1",
                                              "--no-lock-memory", "--state-segment", segment_,
+                                             "--sit-down-s", kSitDownSeconds,
                                              "--stand"},
                     log_base() + "-surefootd.log");
     bool ready = false;
@@ -207,7 +209,7 @@ class HilRig {
           *saw_sitting = *saw_sitting || State().mode == ControlMode::kSittingDown;
           return !daemon_->running();
         },
-        seconds(60));
+        seconds(60 + std::stoi(kSitDownSeconds)));
     return daemon_->Wait(seconds(1)) == std::optional<int>(0);
   }
 
