@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <memory>
+#include <mutex>
+#include <thread>
 #include <numbers>
 #include <random>
 #include <span>
@@ -240,16 +242,68 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
   EmulatorCounters counters;
   bool silent = options.silent_bus >= 0 && !options.silent_on_signal;
   int seen_toggles = toggles.load();
-  hal::RobotState state;
-  hardware.Read(&state);
   std::array<can::CanFrame, can::CanSocket::kMaxBatch> rx{};
-  nanoseconds next_imu = sim.world().time();
   std::uint8_t imu_counter = 0;
   const nanoseconds dt = std::chrono::duration_cast<nanoseconds>(
       std::chrono::duration<double>(sim.world().dt()));
+
+  // The physics runs on a thread of its own, so that the buses are answered at once (and the IMU
+  // sends at its rate) even where one physics step takes longer than a control cycle; the two
+  // threads meet here, under the mutex: the commands latched, the state measured, the truth.
+  struct Shared {
+    std::mutex mutex;
+    hal::RobotCommand command;
+    bool command_changed = false;
+    hal::RobotState state;
+    nanoseconds sim_time{0};
+    double height_m = 0.0;
+    double tilt_deg = 0.0;
+    nanoseconds behind{0};
+  } shared;
+  shared.command = command;
+  hardware.Read(&shared.state);
+  shared.sim_time = sim.world().time();
+  std::atomic<bool> physics_stop{false};
   const nanoseconds ready_wall = MonotonicNow();
   const nanoseconds ready_sim = sim.world().time();
-  WallClockPacer pacer(ready_sim, ready_wall, kMaxBacklog);
+
+  std::thread physics([&] {
+    WallClockPacer pacer(ready_sim, ready_wall, kMaxBacklog);
+    hal::RobotState measured;
+    while (!physics_stop.load(std::memory_order_relaxed)) {
+      if (!pacer.StepDue(sim.world().time(), dt, MonotonicNow())) {
+        const nanoseconds wait = pacer.Until(sim.world().time(), dt, MonotonicNow());
+        const timespec pause{0, static_cast<long>(std::min<std::int64_t>(wait.count(), 1000000))};
+        nanosleep(&pause, nullptr);
+        continue;
+      }
+      {
+        const std::lock_guard<std::mutex> lock(shared.mutex);
+        if (shared.command_changed) hardware.Write(shared.command);
+        shared.command_changed = false;
+      }
+      sim.Step();  // the motors execute the commands latched so far
+      hardware.Read(&measured);
+      const RobotTruth& truth = sim.robot().truth();
+      const std::lock_guard<std::mutex> lock(shared.mutex);
+      shared.state = measured;
+      shared.sim_time = sim.world().time();
+      shared.height_m = truth.X_WB.translation().z();
+      shared.tilt_deg = TiltDeg(truth);
+      shared.behind = pacer.behind();
+    }
+  });
+  // Stops the physics thread however this function is left.
+  struct JoinPhysics {
+    std::atomic<bool>& stop;
+    std::thread& thread;
+    ~JoinPhysics() {
+      stop = true;
+      if (thread.joinable()) thread.join();
+    }
+  } join_physics{physics_stop, physics};
+
+  nanoseconds next_imu = ready_wall;
   nanoseconds status_wall = ready_wall;
   nanoseconds status_sim = ready_sim;
   bool warned_slow = false;
@@ -288,65 +342,71 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
     }
     seen_toggles = now_toggles;
 
-    // Sleep until a frame comes or the next physics step is due.
-    const nanoseconds due = pacer.Until(sim.world().time(), dt, MonotonicNow());
-    const std::int64_t wait_ns = std::clamp<std::int64_t>(due.count(), 0, 5000000);
+    // Sleep until a frame comes or the next IMU sample is due.
+    const std::int64_t wait_ns =
+        std::clamp<std::int64_t>((next_imu - MonotonicNow()).count(), 0, 5000000);
     const timespec timeout{0, static_cast<long>(wait_ns)};
     ppoll(fds.data(), static_cast<nfds_t>(fds.size()), &timeout, nullptr);
 
-    bool changed = false;
+    // A motor answers every frame at once, with the state of the last physics step.
     for (std::size_t b = 0; b < buses.size(); ++b) {
-      Bus& bus = buses[b];
       for (;;) {
         can::BusEvents events;
-        const can::CanSocket::Result got = bus.socket->Receive(rx, &events);
+        const can::CanSocket::Result got = buses[b].socket->Receive(rx, &events);
         if (got.count == 0) break;
         counters.frames_received += got.count;
+        const std::lock_guard<std::mutex> lock(shared.mutex);
         for (std::size_t i = 0; i < got.count; ++i) {
           can::CanFrame reply;
-          switch (motors.Handle(b, rx[i], state, &command, &reply)) {
+          switch (motors.Handle(b, rx[i], shared.state, &shared.command, &reply)) {
             case EmulatedMotors::Handled::kIgnored: ++counters.ignored; continue;
             case EmulatedMotors::Handled::kCommand: ++counters.commands; break;
             case EmulatedMotors::Handled::kSpecial: ++counters.specials; break;
           }
-          changed = true;
+          shared.command_changed = true;
           send(b, reply);
           ++counters.replies_sent;
         }
       }
     }
-    if (changed) hardware.Write(command);
-    flush();  // the replies go out before any physics runs, as a motor answers at once
+    flush();
 
-    // Physics up to the wall clock: the motors execute the commands latched so far. One physics
-    // step at a time between socket reads, so that a reply never waits for a batch of steps.
-    if (pacer.StepDue(sim.world().time(), dt, MonotonicNow())) {
-      sim.Step();
-      hardware.Read(&state);
-    }
-
-    if (sim.world().time() >= next_imu) {
-      next_imu = sim.world().time() + kImuPeriod;
+    // The IMU samples at its own rate on the wall clock, as the real one does, however fast the
+    // physics runs (it repeats a sample the physics has not renewed).
+    const nanoseconds wall = MonotonicNow();
+    if (wall >= next_imu) {
+      next_imu = std::max(next_imu + kImuPeriod, wall);
       can::ImuSample sample;
-      sample.quaternion_WB = state.imu.quaternion_WB;
-      sample.gyro_B = state.imu.gyro_B;
-      sample.accel_B = state.imu.accel_B;
+      {
+        const std::lock_guard<std::mutex> lock(shared.mutex);
+        sample.quaternion_WB = shared.state.imu.quaternion_WB;
+        sample.gyro_B = shared.state.imu.gyro_B;
+        sample.accel_B = shared.state.imu.accel_B;
+      }
       for (const can::CanFrame& frame : can::EncodeImuSample(
                sample, imu_counter++, static_cast<std::uint32_t>(robot.imu.base_id))) {
         send(static_cast<std::size_t>(robot.imu.bus), frame);
       }
       ++counters.imu_samples;
+      flush();
     }
-    flush();
 
-    const nanoseconds wall = MonotonicNow();
     if (wall - status_wall >= kStatusPeriod) {
-      const double factor = Seconds(sim.world().time() - status_sim) / Seconds(wall - status_wall);
-      const RobotTruth& truth = sim.robot().truth();
-      log << "surefoot-sim emulate: status: sim " << Seconds(sim.world().time())
-          << " s, real-time factor " << factor << ", behind " << Seconds(pacer.behind())
-          << " s, trunk at " << truth.X_WB.translation().z() << " m, tilt " << TiltDeg(truth)
-          << " deg" << std::endl;
+      nanoseconds sim_time;
+      double height_m;
+      double tilt_deg;
+      nanoseconds behind;
+      {
+        const std::lock_guard<std::mutex> lock(shared.mutex);
+        sim_time = shared.sim_time;
+        height_m = shared.height_m;
+        tilt_deg = shared.tilt_deg;
+        behind = shared.behind;
+      }
+      const double factor = Seconds(sim_time - status_sim) / Seconds(wall - status_wall);
+      log << "surefoot-sim emulate: status: sim " << Seconds(sim_time) << " s, real-time factor "
+          << factor << ", behind " << Seconds(behind) << " s, trunk at " << height_m << " m, tilt "
+          << tilt_deg << " deg" << std::endl;
       if (factor < kSlowRealTimeFactor && !warned_slow) {
         warned_slow = true;
         log << "surefoot-sim emulate: warning: the physics runs at " << factor
@@ -355,16 +415,18 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
             << std::endl;
       }
       status_wall = wall;
-      status_sim = sim.world().time();
+      status_sim = sim_time;
     }
   }
+  physics_stop = true;
+  physics.join();
   const RobotTruth& truth = sim.robot().truth();
   counters.trunk_height_m = truth.X_WB.translation().z();
   counters.trunk_tilt_deg = TiltDeg(truth);
   hardware.Deactivate();
   counters.sim_time_s = Seconds(sim.world().time());
   counters.wall_time_s = Seconds(MonotonicNow() - ready_wall);
-  counters.behind_s = Seconds(pacer.behind());
+  counters.behind_s = Seconds(shared.behind);
   counters.real_time_factor =
       counters.wall_time_s > 0.0 ? Seconds(sim.world().time() - ready_sim) / counters.wall_time_s : 0.0;
   return counters;
