@@ -303,7 +303,7 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
     }
   } join_physics{physics_stop, physics};
 
-  nanoseconds next_imu = ready_wall;
+  nanoseconds next_imu = ready_sim;  // simulated time
   nanoseconds status_wall = ready_wall;
   nanoseconds status_sim = ready_sim;
   bool warned_slow = false;
@@ -342,10 +342,8 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
     }
     seen_toggles = now_toggles;
 
-    // Sleep until a frame comes or the next IMU sample is due.
-    const std::int64_t wait_ns =
-        std::clamp<std::int64_t>((next_imu - MonotonicNow()).count(), 0, 5000000);
-    const timespec timeout{0, static_cast<long>(wait_ns)};
+    // Sleep until a frame comes, at most a physics step (the IMU may be due after it).
+    const timespec timeout{0, static_cast<long>(std::min<std::int64_t>(dt.count(), 5000000))};
     ppoll(fds.data(), static_cast<nfds_t>(fds.size()), &timeout, nullptr);
 
     // A motor answers every frame at once, with the state of the last physics step.
@@ -371,18 +369,22 @@ EmulatorCounters RunEmulator(const EmulateOptions& options, const std::atomic<bo
     }
     flush();
 
-    // The IMU samples at its own rate on the wall clock, as the real one does, however fast the
-    // physics runs (it repeats a sample the physics has not renewed).
+    // The IMU samples every kImuPeriod of simulated time: where the physics is slow, so is it (a
+    // sample of a world that has not moved would only load the bus and the CPU).
     const nanoseconds wall = MonotonicNow();
-    if (wall >= next_imu) {
-      next_imu = std::max(next_imu + kImuPeriod, wall);
-      can::ImuSample sample;
-      {
-        const std::lock_guard<std::mutex> lock(shared.mutex);
+    can::ImuSample sample;
+    bool imu_due = false;
+    {
+      const std::lock_guard<std::mutex> lock(shared.mutex);
+      if (shared.sim_time >= next_imu) {
+        imu_due = true;
+        next_imu = shared.sim_time + kImuPeriod;
         sample.quaternion_WB = shared.state.imu.quaternion_WB;
         sample.gyro_B = shared.state.imu.gyro_B;
         sample.accel_B = shared.state.imu.accel_B;
       }
+    }
+    if (imu_due) {
       for (const can::CanFrame& frame : can::EncodeImuSample(
                sample, imu_counter++, static_cast<std::uint32_t>(robot.imu.base_id))) {
         send(static_cast<std::size_t>(robot.imu.bus), frame);

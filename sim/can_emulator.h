@@ -8,9 +8,9 @@
 /// physics rate (1 kHz) until the next one; the motor answers every frame at once with its measured
 /// state (motor side again) in the 8-byte format (temperature, error code 0). Enter-motor-mode
 /// enables a motor, exit-motor-mode disables it (no torque), set-zero is acknowledged without effect.
-/// The IMU sends a sample (hal/can/README.md) every 2 ms of wall-clock time on its bus, as the real
-/// one does. The physics steps on a thread of its own: the frames are answered at once even where
-/// one physics step takes longer than a control cycle. Frames to
+/// The IMU sends a sample (hal/can/README.md) every 2 ms of simulated time on its bus. The physics
+/// steps on a thread of its own: the frames are answered at once even where one physics step takes
+/// longer than a control cycle. Frames to
 /// unknown ids are ignored, as a real bus's other nodes would.
 ///
 /// Faults on request: one bus silent (it receives and executes, but sends nothing), and a share of
