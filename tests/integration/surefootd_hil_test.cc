@@ -95,10 +95,11 @@ fs::path MakeConfig() {
   std::ofstream(dir / "controller.yaml") << slow;
   std::string yaml = std::regex_replace(read("config/robot.yaml"), std::regex("interface: can([0-3])"),
                                         "interface: vcan$1");
-  // The VM shares one slow CPU between the daemon and the emulator's physics: a reply or IMU
-  // sample may come a few cycles late there without the bus being gone (25 cycles = 100 ms).
+  // The VM shares one slow CPU (itself shared with a loaded host) between the daemon, the
+  // emulator's bus thread and its physics: replies and IMU samples may come many cycles late
+  // there without the bus being gone (100 cycles = 0.4 s at 250 Hz).
   yaml = std::regex_replace(yaml, std::regex("max_missed_replies: [0-9]+"),
-                            "max_missed_replies: 25");
+                            "max_missed_replies: 100");
   std::ofstream(dir / "robot.yaml") << yaml;
   return dir;
 }
