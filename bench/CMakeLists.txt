@@ -56,3 +56,9 @@ endif()
 if(TARGET surefoot_mpc_walk)
   surefoot_add_benchmark(bench_walk SOURCES bench_walk.cc DEPS surefoot::mpc_walk surefoot::config)
 endif()
+
+# sim: the motor-bus emulator's round trip, command frame to reply: its frame handling in process,
+# and over vcan0 where it exists.
+if(TARGET surefoot_sim_can)
+  surefoot_add_benchmark(bench_emulator SOURCES bench_emulator.cc DEPS surefoot::sim_can)
+endif()

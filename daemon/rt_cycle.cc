@@ -121,9 +121,11 @@ void RtCycle::Apply(const OperatorIntent& intent, std::chrono::nanoseconds now) 
     case Request::kStand:
       if (state_.mode == ControlMode::kWalking) {
         state_.walk.stopping = true;  // the plan ends the swing in progress, then UpdateWalk stands
-      } else if (!up && stand_up_.Start(state_.measured, nominal_stance_, stand_up_duration_, now,
-                                        JointArray{}, feed_forward_.stance)) {
-        // From damping: no torque is commanded yet, so the feed-forward ramps in from zero.
+      } else if (!up && stand_up_.StartVia(state_.measured, sit_pose_, nominal_stance_,
+                                           stand_up_duration_, now, JointArray{},
+                                           feed_forward_.stance)) {
+        // From damping: no torque is commanded yet, so the feed-forward ramps in from zero. A
+        // robot lying down gets its feet under its hips (the sit pose) first.
         state_.mode = ControlMode::kStandingUp;
       }
       break;

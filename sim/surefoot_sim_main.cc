@@ -42,7 +42,9 @@ constexpr const char* kEmulateUsage =
     "usage: surefoot-sim emulate --can IFACE[,IFACE...] [--scenario FILE] [--config DIR]\n"
     "                            [--silent-bus N [--silent-on-signal]] [--drop-share P] [--seed N]\n"
     "Answers surefootd --hal can on the buses of DIR/robot.yaml (one IFACE per bus, in order) as\n"
-    "the Aliengo's motors and IMU would, with the ODE world of FILE paced by the wall clock.\n"
+    "the Aliengo's motors and IMU would, with the ODE world of FILE paced by the wall clock\n"
+    "(slower where this machine cannot keep up; a status line each second gives the real-time\n"
+    "factor and the trunk's ground truth).\n"
     "  --silent-bus N        bus N sends nothing (from the start, or with --silent-on-signal\n"
     "                        from the first SIGUSR1; each SIGUSR1 toggles it)\n"
     "  --drop-share P        drop this share of replies and IMU frames, [0, 1)\n"
@@ -64,8 +66,9 @@ int Emulate(const std::vector<std::string>& args) {
               << c.frames_received << " received (" << c.commands << " commands, " << c.specials
               << " mode frames, " << c.ignored << " ignored), " << c.replies_sent << " replies, "
               << c.imu_samples << " IMU samples, " << c.frames_dropped << " dropped, "
-              << c.frames_silenced << " silenced; " << c.dropped_sim_time_s
-              << " s of physics backlog dropped; trunk at " << c.trunk_height_m << " m, tilt "
+              << c.frames_silenced << " silenced; real-time factor " << c.real_time_factor
+              << " over " << c.wall_time_s << " s (" << c.behind_s
+              << " s behind the wall clock); trunk at " << c.trunk_height_m << " m, tilt "
               << c.trunk_tilt_deg << " deg\n";
   } catch (const std::exception& error) {
     std::cerr << "surefoot-sim emulate: " << error.what() << "\n";
