@@ -27,19 +27,29 @@ void FillSnapshot(const DaemonState& state, const LoopTiming& mpc,
   out->time = state.time;
   out->cycle = state.cycle;
   out->mode = OperatorModeOf(state);
-  out->p_WB = {kNaN, kNaN, kNaN};
-  out->v_WB = {kNaN, kNaN, kNaN};
-  out->quat_WB = state.measured.imu.quaternion_WB;
+  // The estimate while the WBC runs (balancing, walking); NaN where there is none.
+  const EstimateSnapshot& estimate = state.estimate;
+  out->p_WB = estimate.valid ? estimate.p_WB : std::array<double, 3>{kNaN, kNaN, kNaN};
+  out->v_WB = estimate.valid ? estimate.v_WB : std::array<double, 3>{kNaN, kNaN, kNaN};
+  out->quat_WB = estimate.valid ? estimate.quaternion_WB : state.measured.imu.quaternion_WB;
   out->w_B = state.measured.imu.gyro_B;
   for (std::size_t j = 0; j < out->q.size(); ++j) {
     out->q[j] = state.measured.joints[j].position;
     out->qd[j] = state.measured.joints[j].velocity;
     out->tau[j] = state.measured.joints[j].torque;
   }
-  for (auto& f : out->f_W) f = {kNaN, kNaN, kNaN};
-  out->contact = {};
-  out->external_force_W = {kNaN, kNaN, kNaN};
-  out->external_torque_W = {kNaN, kNaN, kNaN};
+  for (std::size_t leg = 0; leg < out->f_W.size(); ++leg) {
+    out->f_W[leg] = estimate.valid ? estimate.f_WF[leg] : std::array<double, 3>{kNaN, kNaN, kNaN};
+  }
+  out->contact = estimate.valid ? estimate.in_contact : std::array<bool, 4>{};
+  out->external_force_W =
+      estimate.valid ? estimate.external_force_W : std::array<double, 3>{kNaN, kNaN, kNaN};
+  out->external_torque_W =
+      estimate.valid ? estimate.external_torque_W : std::array<double, 3>{kNaN, kNaN, kNaN};
+  if (state.mode == ControlMode::kWalking) {
+    out->walk.probe = false;
+    out->walk.direction_B = state.walk.direction_B;
+  }
   out->wbc = TimingOf(state.timing);
   out->mpc = TimingOf(mpc);
   out->faults = state.safety.faults;
