@@ -3,7 +3,9 @@
 // the model, each warm-started from the previous one. Records every call's wall time and its
 // thread CPU time (the honest "one core" figure on a shared machine, where other processes'
 // time lands in the wall time) and reports their median and p99 (target p99 <= 5 ms).
-//   build/release/bench/bench_mpc --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/release/bench/bench_mpc --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
+// (each repetition reports the median and p99 of its own calls as counters; the aggregates are
+// their median, mean and spread over the repetitions).
 //
 // The Ipopt part (mpc/to): the same 67-stage problem solved to convergence by Ipopt with the
 // inequalities as the SQP's relaxed barriers (the same NLP), for the ratio to one SQP iteration;

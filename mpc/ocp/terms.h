@@ -103,7 +103,8 @@ class SwingZeroForceConstraint final : public ConstraintTerm {
 /// one row per swing foot; the tangential motion stays free for the foothold optimisation.
 /// Without the feedback (k_p = 0) explicit Euler integrates the reference velocity with a drift
 /// of about 0.2 m/s times the time step (the lift-off velocity is sampled, the touch-down one is
-/// not), so the foot lands that much above the ground: 2 cm at the TO's 0.1 s.
+/// not) plus the kinematics' second-order terms, so the foot lands above the ground: about 3 cm
+/// at the TO's 0.1 s, 3 mm at the MPC's 0.015 s.
 class SwingNormalVelocityConstraint final : public ConstraintTerm {
  public:
   /// position_error_gain k_p >= 0, 1/s (kFootPositionErrorGain in MakeLocomotionProblem).
