@@ -203,6 +203,9 @@ class StrideOptimizer::Impl {
     o.SetNumericValue("mu_init", 1e-4);
     o.SetStringValue("bound_mult_init_method", "mu-based");
     o.SetNumericValue("constr_mult_init_max", 0.0);
+    // MUMPS's weighted matching (MC64, its permuting scaling) took about a fifth of the stride's
+    // time (dmumps_mtransw in perf) without changing the iterations: off.
+    o.SetIntegerValue("mumps_permuting_scaling", 0);
     // An empty file name: no ipopt.opt from the working directory can change the solver.
     status_at_init = app->Initialize("");
   }
