@@ -13,9 +13,9 @@
 /// exact Hessian converges in 4 iterations, while the cost's Gauss-Newton Hessian alone (what the
 /// SQP uses) and Ipopt's L-BFGS both stop at 300 iterations without converging.
 ///
-/// Time step: 0.1 s by default. The flat stride then solves in about 60 ms of CPU (40 intervals,
-/// 1944 variables); at 0.05 s it takes about 120 ms and at the MPC's 0.015 s about 400 ms
-/// (bench/bench_mpc.cc, BM_StrideTo). Feet land on the ground at these steps (within 1 mm at
+/// Time step: 0.1 s by default. The flat stride then solves in about 55 ms of CPU (40 intervals,
+/// 1944 variables); at 0.05 s it takes about 80 ms and at the MPC's 0.015 s about 500 ms
+/// (bench/bench_mpc.cc, BM_StrideTo, medians on the 2-core development machine). Feet land on the ground at these steps (within 1 mm at
 /// 0.1 s and 0.05 s) thanks to the position feedback of the foot velocity constraints
 /// (kFootPositionErrorGain in mpc/ocp/problem.h); following the normal velocity reference alone,
 /// explicit Euler landed them 3 cm above it at 0.1 s.
