@@ -32,6 +32,15 @@ void Snapshot(const estimation::EstimatedState& estimate, EstimateSnapshot* out)
   Copy(estimate.external.wrench_W.tail<3>(), &out->external_torque_W);
 }
 
+// Whether the IMU says the trunk is upright enough for the WBC to take it (within ~35 degrees
+// of level): the estimator assumes the robot stands on its feet.
+bool Upright(const hal::RobotState& measured) {
+  if (!measured.imu.valid) return false;
+  const auto& q = measured.imu.quaternion_WB;  // (w, x, y, z)
+  const double z_z = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);  // R_WB(2, 2)
+  return z_z > 0.82;
+}
+
 // Whether any swing of `plan` is still to end after time t (s).
 bool HasSwingAfter(const mpc::Plan& plan, double t) {
   for (int i = 0; i < plan.schedule.num_swings(); ++i) {
@@ -130,7 +139,8 @@ void RtCycle::Apply(const OperatorIntent& intent, std::chrono::nanoseconds now) 
       }
       break;
     case Request::kBalance:
-      if (state_.mode == ControlMode::kStanding && balance_.Start(state_.measured)) {
+      if (state_.mode == ControlMode::kStanding && Upright(state_.measured) &&
+          balance_.Start(state_.measured)) {
         state_.mode = ControlMode::kBalancing;
       }
       break;
@@ -153,7 +163,7 @@ void RtCycle::Apply(const OperatorIntent& intent, std::chrono::nanoseconds now) 
 void RtCycle::StartWalk(const OperatorIntent& intent, std::chrono::nanoseconds now) {
   if (locomotion_ == nullptr) return;
   if (state_.mode == ControlMode::kStanding) {
-    if (!balance_.Start(state_.measured)) return;
+    if (!Upright(state_.measured) || !balance_.Start(state_.measured)) return;
     state_.mode = ControlMode::kBalancing;
   }
   if (state_.mode == ControlMode::kBalancing) {

@@ -257,8 +257,8 @@ TEST_F(SurefootdTest, LosingTheWalkingOperatorStopsTheRobot) {
   std::this_thread::sleep_for(seconds(1));
   walk.Signal(SIGKILL);  // the operator vanishes without a word: only its lease runs out
   walk.Wait(seconds(5));
-  // The bridge's own stop: walking -> stopping -> standing, not a fault.
-  EXPECT_TRUE(Eventually([this] { return State().walk.stopping; }, seconds(3))) << Log();
+  // The bridge's own stop (the swing in progress ends, which may take no time at all in a
+  // four-leg phase), then standing on the WBC: not a fault.
   EXPECT_TRUE(Eventually([this] { return State().mode == daemon::ControlMode::kBalancing; },
                          seconds(6)))
       << Log();

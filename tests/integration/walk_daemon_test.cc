@@ -191,5 +191,38 @@ TEST(WalkFallbackTest, WalkRequestWithoutLocomotionIsIgnored) {
   EXPECT_EQ(cycle.state().walk.request, 0u);
 }
 
+// A robot whose trunk is not upright (here on its side) is not handed to the WBC: the walk is
+// ignored and the joint-space hold goes on.
+TEST(WalkFallbackTest, WalkRequestOfARobotOnItsSideIsIgnored) {
+  const config::RobotConfig robot = config::LoadRobotConfig(SUREFOOT_SOURCE_DIR "/config/robot.yaml");
+  config::ControllerConfig controller =
+      config::LoadControllerConfig(SUREFOOT_SOURCE_DIR "/config/controller.yaml");
+  controller.stand_up.duration_s = 0.1;
+  RtCycle cycle(robot, controller, DaemonConfig{});
+  Locomotion locomotion(cycle.model(), robot, controller);
+  cycle.AttachLocomotion(&locomotion);
+  hal::RobotState measured;
+  for (std::size_t j = 0; j < measured.joints.size(); ++j) {
+    measured.joints[j] = hal::JointState{robot.nominal_stance[j], 0.0, 0.0, 30.0, hal::kJointOk};
+  }
+  measured.imu.valid = true;
+  measured.imu.accel_B = {0.0, 9.81, 0.0};
+  measured.imu.quaternion_WB = {std::sqrt(0.5), std::sqrt(0.5), 0.0, 0.0};  // rolled 90 degrees
+  auto step = [&](std::int64_t ms, const OperatorIntent& intent) {
+    measured.stamp = std::chrono::milliseconds(ms);
+    return cycle.Step(measured.stamp, measured, hal::CycleStatus::kOk, intent, 0, {}).mode;
+  };
+  const OperatorIntent stand{1, Request::kStand, 0};
+  step(4, stand);
+  ControlMode mode = ControlMode::kDamping;
+  for (std::int64_t ms = 8; ms < 400; ms += 4) mode = step(ms, stand);
+  ASSERT_EQ(mode, ControlMode::kStanding)
+      << "fault " << ToString(cycle.state().safety.reason) << " joint "
+      << cycle.state().safety.reason_joint;
+  EXPECT_EQ(step(400, {2, Request::kWalk, 0, {1.0, 0.0}}), ControlMode::kStanding);
+  EXPECT_EQ(cycle.state().walk.request, 0u);
+  EXPECT_FALSE(cycle.balance().engaged());
+}
+
 }  // namespace
 }  // namespace surefoot::daemon
