@@ -27,6 +27,9 @@ struct DaemonConfig {
   SafetyConfig safety;
 
   bool stand_on_start = true;  ///< stand up once activated (until DDS commands exist)
+  /// Once the stand-up ends, hand the robot to the WBC (ControlMode::kBalancing) instead of
+  /// holding the stance in joint space; surefootd's default (--no-balance: hold in joint space).
+  bool balance_after_stand_up = false;
   /// Where the controlled sit-down goes before damping: crouched with the feet under the hips
   /// (trunk about 0.16 m above flat ground), inside the SDK's joint limits (reference/aliengo/
   /// PARAMETERS.md section 5). Order FR, FL, RR, RL x (hip, thigh, calf), rad.

@@ -35,7 +35,7 @@ std::string Usage() {
   return "usage: surefootd [--hal sim|can] [--config DIR] [--scenario FILE] [--rt-priority N]\n"
          "                 [--rt-cpu N] [--mpc-priority N] [--mpc-cpu N] [--state-segment NAME]\n"
          "                 [--robot NAME] [--telemetry-rate HZ] [--sit-down-s S] [--stand]\n"
-         "                 [--no-lock-memory]\n"
+         "                 [--no-balance] [--no-lock-memory]\n"
          "                 [--help]\n"
          "  --hal sim|can          robot interface: the ODE world in process, paced by the wall\n"
          "                         clock (default), or the CAN motor bus of robot.yaml\n"
@@ -55,6 +55,8 @@ std::string Usage() {
          "  --sit-down-s S         duration of the controlled sit-down, s, > 0 (2)\n"
          "  --stand                stand up at once after start (default: damp until an\n"
          "                         operator commands `surefootctl stand`)\n"
+         "  --no-balance           hold the stance in joint space after the stand-up (default:\n"
+         "                         the WBC takes the standing robot over)\n"
          "  --no-lock-memory       do not mlockall\n"
          "Operator commands arrive over DDS (surefootctl). Walking is the MPC crawl without\n"
          "probing (walk --no-probe); a probing walk and return-safe are refused until the probing\n"
@@ -68,6 +70,7 @@ std::string Usage() {
 Options ParseOptions(int argc, const char* const* argv) {
   Options options;
   options.daemon.stand_on_start = false;
+  options.daemon.balance_after_stand_up = true;
   if (const char* robot = std::getenv("SUREFOOT_ROBOT"); robot != nullptr && robot[0] != '\0') {
     options.robot = robot;
   }
@@ -79,6 +82,10 @@ Options ParseOptions(int argc, const char* const* argv) {
     }
     if (flag == "--stand") {
       options.daemon.stand_on_start = true;
+      continue;
+    }
+    if (flag == "--no-balance") {
+      options.daemon.balance_after_stand_up = false;
       continue;
     }
     if (flag == "--no-lock-memory") {

@@ -108,6 +108,7 @@ RtCycle::RtCycle(const config::RobotConfig& robot, const config::ControllerConfi
       nominal_stance_(robot.nominal_stance),
       sit_pose_(daemon.sit_pose),
       feed_forward_(feed_forward),
+      balance_after_stand_up_(daemon.balance_after_stand_up),
       stand_up_duration_(PositiveSeconds(controller.stand_up.duration_s, "stand_up.duration_s")),
       sit_down_duration_(daemon.sit_down_duration),
       mpc_max_age_(daemon.mpc_max_age),
@@ -247,6 +248,10 @@ const DaemonState& RtCycle::Step(std::chrono::nanoseconds now, const hal::RobotS
   }
   if (state_.mode == ControlMode::kStandingUp && stand_up_.Done(now)) {
     state_.mode = ControlMode::kStanding;
+    // The WBC takes over a robot that stands upright (else the joint-space hold goes on).
+    if (balance_after_stand_up_ && Upright(state_.measured) && balance_.Start(state_.measured)) {
+      state_.mode = ControlMode::kBalancing;
+    }
   } else if (state_.mode == ControlMode::kSittingDown && stand_up_.Done(now)) {
     state_.mode = ControlMode::kDamping;
   }

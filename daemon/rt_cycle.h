@@ -5,7 +5,8 @@
 /// controller -> safety filter); `RunHalCycle` wires it between hal Read and hal Write. The
 /// controller is the staged stand-up (StandUpController towards the nominal stance, then hold),
 /// the controlled sit-down (towards DaemonConfig::sit_pose, then damping), damping, and, on
-/// Request::kBalance from standing, the WBC (wbc::WbcRtController: estimation, balance modes,
+/// Request::kBalance from standing (or at once when the stand-up ends, with
+/// DaemonConfig::balance_after_stand_up), the WBC (wbc::WbcRtController: estimation, balance modes,
 /// whole-body control), and, on Request::kWalk with a Locomotion attached, the WBC tracking the
 /// mpc loop's latest solution (wbc::MakeTrackingReference). A cycle whose measurement the WBC
 /// cannot use holds the nominal stance.
@@ -81,6 +82,7 @@ class RtCycle {
   JointArray nominal_stance_;
   JointArray sit_pose_;
   StandTorques feed_forward_;
+  bool balance_after_stand_up_;
   std::chrono::nanoseconds stand_up_duration_;
   std::chrono::nanoseconds sit_down_duration_;
   std::uint64_t seen_estops_ = 0;

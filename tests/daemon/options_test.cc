@@ -35,6 +35,7 @@ TEST(OptionsTest, DefaultsAreSimWithTheRepositoryConfig) {
   EXPECT_EQ(options.scenario, "config/scenarios/flat.yaml");
   EXPECT_EQ(options.daemon.rt.priority, 80);
   EXPECT_FALSE(options.daemon.stand_on_start);
+  EXPECT_TRUE(options.daemon.balance_after_stand_up);
   EXPECT_EQ(options.robot, "aliengo");
   EXPECT_EQ(options.telemetry_rate_hz, 50.0);
   EXPECT_FALSE(options.help);
@@ -58,6 +59,10 @@ TEST(OptionsTest, FlagsSetTheDaemonConfig) {
   EXPECT_FALSE(options.daemon.lock_memory);
   EXPECT_EQ(options.robot, "dog-2");
   EXPECT_EQ(options.telemetry_rate_hz, 20.0);
+}
+
+TEST(OptionsTest, NoBalanceKeepsTheJointSpaceHold) {
+  EXPECT_FALSE(Parse({"--no-balance"}).daemon.balance_after_stand_up);
 }
 
 TEST(OptionsTest, RobotNameComesFromTheEnvironmentUnlessGiven) {

@@ -1,5 +1,5 @@
 // surefootd --hal sim as a process: READY=1 on the test's own NOTIFY_SOCKET, the ODE robot stands up
-// and holds the nominal stance (read from the shared-memory state segment), and SIGTERM sits it down,
+// and the WBC holds it at the nominal stance (read from the shared-memory state segment), and SIGTERM sits it down,
 // ends in damping and exits 0.
 
 #include <signal.h>
@@ -82,15 +82,19 @@ TEST(SurefootdSimTest, StandsUpHoldsTheStanceAndSitsDownOnSigterm) {
   ASSERT_TRUE(Eventually(
       [&] {
         reader.Read(&state);
-        return state.mode == ControlMode::kStanding;
+        return state.mode == ControlMode::kBalancing;
       },
       seconds(30)))
       << "mode " << ToString(state.mode) << "\n" << daemon.Log();
   std::this_thread::sleep_for(seconds(1));  // holding
   reader.Read(&state);
-  EXPECT_EQ(state.mode, ControlMode::kStanding);
+  EXPECT_EQ(state.mode, ControlMode::kBalancing);
   EXPECT_FALSE(state.safety.damping) << DescribeFaults(state.safety.faults);
-  EXPECT_LT(MaxDeviation(state, robot.nominal_stance), 0.05);
+  // The WBC holds the trunk at the gait's height, a little lower than the joint-space stance.
+  EXPECT_LT(MaxDeviation(state, robot.nominal_stance), 0.2);
+  ASSERT_TRUE(state.estimate.valid);
+  EXPECT_NEAR(state.estimate.p_WB[2],
+              config::LoadControllerConfig("config/controller.yaml").gait.nominal_height_m, 0.02);
   EXPECT_LT(Tilt(state), 0.05);
   EXPECT_NEAR(state.measured.imu.accel_B[2], 9.81, 0.5);
 

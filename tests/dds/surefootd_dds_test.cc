@@ -82,13 +82,13 @@ class SurefootdTest : public ::testing::Test {
     return state;
   }
 
-  // Stands the robot up and waits until it stands; returns the seconds from the command to
-  // the rt loop's kStanding.
+  // Stands the robot up and waits until it stands on the WBC (surefootd hands the standing
+  // robot over); returns the seconds from the command to the rt loop's kBalancing.
   double StandUp() {
     const auto start = std::chrono::steady_clock::now();
     const ChildResult stand = Ctl({"stand"});
     EXPECT_EQ(stand.exit_code, 0) << stand.out << stand.err;
-    EXPECT_TRUE(Eventually([this] { return State().mode == daemon::ControlMode::kStanding; },
+    EXPECT_TRUE(Eventually([this] { return State().mode == daemon::ControlMode::kBalancing; },
                            seconds(8)))
         << Log();
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -106,16 +106,20 @@ TEST_F(SurefootdTest, StartsDampedUntilCommanded) {
   EXPECT_EQ(Mode(), "DAMPED");
 }
 
-TEST_F(SurefootdTest, StandCommandStandsTheRobotInTheNominalStance) {
+TEST_F(SurefootdTest, StandCommandStandsTheRobotAndTheWbcHoldsItAtTheStandHeight) {
   const double seconds_to_stand = StandUp();
   RecordProperty("seconds_stand_to_standing", std::to_string(seconds_to_stand));
   std::printf("stand -> standing: %.2f s\n", seconds_to_stand);
   const config::RobotConfig robot = config::LoadRobotConfig("config/robot.yaml");
-  std::this_thread::sleep_for(milliseconds(300));
+  const config::ControllerConfig controller = config::LoadControllerConfig("config/controller.yaml");
+  std::this_thread::sleep_for(seconds(2));  // the WBC's height transition
   const daemon::DaemonState state = State();
+  ASSERT_TRUE(state.estimate.valid);
+  EXPECT_NEAR(state.estimate.p_WB[2], controller.gait.nominal_height_m, 0.01);
   for (int j = 0; j < hal::kNumJoints; ++j) {
+    // The WBC stands at the gait's height, a little lower than the joint-space stance.
     const auto i = static_cast<std::size_t>(j);
-    EXPECT_NEAR(state.measured.joints[i].position, robot.nominal_stance[i], 0.05) << "joint " << j;
+    EXPECT_NEAR(state.measured.joints[i].position, robot.nominal_stance[i], 0.15) << "joint " << j;
   }
   const ChildResult status = Status();
   EXPECT_EQ(JsonField(status.out, "mode"), "STANDING") << status.out;
@@ -131,7 +135,7 @@ TEST_F(SurefootdTest, StopWhileStandingHoldsTheStance) {
   EXPECT_TRUE(Eventually([&] { return JsonField(Status().out, "applied_command_id") == id; },
                          seconds(2)));
   std::this_thread::sleep_for(milliseconds(500));
-  EXPECT_EQ(State().mode, daemon::ControlMode::kStanding);
+  EXPECT_EQ(State().mode, daemon::ControlMode::kBalancing);
   EXPECT_FALSE(State().safety.damping);
 }
 
@@ -204,7 +208,7 @@ TEST_F(SurefootdTest, RefusesProbingWalksAndReturnSafeWithoutTheProbingStateMach
                 "walk.probe = true is not available in this daemon: no probing state machine");
   ExpectRefused(Ctl({"return-safe"}), "unavailable", "no remembered safe footholds");
   std::this_thread::sleep_for(milliseconds(300));
-  EXPECT_EQ(State().mode, daemon::ControlMode::kStanding);
+  EXPECT_EQ(State().mode, daemon::ControlMode::kBalancing);
   EXPECT_EQ(JsonField(Status().out, "applied_command_id"), "1");  // the stand
 }
 
@@ -215,7 +219,7 @@ TEST_F(SurefootdTest, RefusesAWalkFasterThanTheCrawlWithoutEffect) {
   ExpectRefused(Ctl({"walk", "--no-probe", "--yaw-rate", "0.1"}), "out-of-range",
                 "walk.yaw_rate = 0.1 rad/s is out of range");
   std::this_thread::sleep_for(milliseconds(300));
-  EXPECT_EQ(State().mode, daemon::ControlMode::kStanding);
+  EXPECT_EQ(State().mode, daemon::ControlMode::kBalancing);
 }
 
 // The estimated base position (odometry) from the segment.

@@ -144,7 +144,7 @@ class SecureSurefootdTest : public ::testing::Test {
     const ChildResult stand = Ctl(kOperator, {"stand"});
     EXPECT_EQ(stand.exit_code, 0) << stand.out << stand.err;
     EXPECT_EQ(JsonField(stand.out, "command_id"), "1") << stand.out;
-    EXPECT_TRUE(Eventually([this] { return Mode() == daemon::ControlMode::kStanding; }, seconds(8)))
+    EXPECT_TRUE(Eventually([this] { return Mode() == daemon::ControlMode::kBalancing; }, seconds(8)))
         << Log();
     const std::vector<std::string> logged = CommandsLogged(Log());
     ASSERT_EQ(logged.size(), 1u) << Log();
@@ -161,7 +161,7 @@ TEST_F(SecureSurefootdTest, OperatorStandIsAcceptedAndTheRobotStands) {
   const ChildResult stand = Ctl(kOperator, {"stand"});
   EXPECT_EQ(stand.exit_code, 0) << stand.out << stand.err;
   EXPECT_EQ(JsonField(stand.out, "accepted"), "true") << stand.out;
-  EXPECT_TRUE(Eventually([this] { return Mode() == daemon::ControlMode::kStanding; }, seconds(8)))
+  EXPECT_TRUE(Eventually([this] { return Mode() == daemon::ControlMode::kBalancing; }, seconds(8)))
       << Log();
   const ChildResult status = Status(kOperator);
   EXPECT_EQ(JsonField(status.out, "mode"), "STANDING") << status.out;
@@ -225,7 +225,7 @@ TEST_F(SecureSurefootdTest, MonitorReadsTheStatus) {
 
 TEST_F(SecureSurefootdTest, MonitorWatchesTheOperatorsStand) {
   ASSERT_EQ(Ctl(kOperator, {"stand"}).exit_code, 0);
-  ASSERT_TRUE(Eventually([this] { return Mode() == daemon::ControlMode::kStanding; }, seconds(8)))
+  ASSERT_TRUE(Eventually([this] { return Mode() == daemon::ControlMode::kBalancing; }, seconds(8)))
       << Log();
   const ChildResult watch = Ctl(kMonitor, {"watch", "--rate", "10", "--count", "3"});
   EXPECT_EQ(watch.exit_code, 0) << watch.out << watch.err;

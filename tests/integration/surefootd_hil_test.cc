@@ -155,7 +155,12 @@ class HilRig {
                                              "--mpc-priority", "0", "--mpc-cpu", "-1",
                                              "--no-lock-memory", "--state-segment", segment_,
                                              "--sit-down-s", kSitDownSeconds,
-                                             "--stand"},
+                                             // The joint-space hold: in the VM the emulated
+                                             // physics runs at a fraction of real time and the
+                                             // rt loop misses most deadlines, which a torque
+                                             // controller would not survive honestly; the WBC
+                                             // itself is tested natively.
+                                             "--no-balance", "--stand"},
                     log_base() + "-surefootd.log");
     bool ready = false;
     for (int i = 0; i < 120 && !ready && daemon_->running(); ++i) {
