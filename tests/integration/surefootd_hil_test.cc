@@ -157,9 +157,8 @@ class HilRig {
                                              "--sit-down-s", kSitDownSeconds,
                                              // The joint-space hold: in the VM the emulated
                                              // physics runs at a fraction of real time and the
-                                             // rt loop misses most deadlines, which a torque
-                                             // controller would not survive honestly; the WBC
-                                             // itself is tested natively.
+                                             // rt loop misses most of its deadlines; the WBC's
+                                             // stand is tested natively (tests/dds, daemon).
                                              "--no-balance", "--stand"},
                     log_base() + "-surefootd.log");
     bool ready = false;
