@@ -92,8 +92,9 @@ void Locomotion::Publish() {
 }
 
 const mpc::MpcSolution* Locomotion::FetchSolution() noexcept {
-  if (solutions_.Fetch()) have_solution_ = true;
-  return have_solution_ ? &solutions_.latest() : nullptr;
+  solutions_.Fetch();
+  // Step numbers its solutions from 1: the initial value (0) was never solved.
+  return solutions_.latest().sequence == 0 ? nullptr : &solutions_.latest();
 }
 
 }  // namespace surefoot::daemon

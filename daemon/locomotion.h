@@ -60,8 +60,7 @@ class Locomotion final : public PlanningComponent {
   estimation::EstimatedState estimate_;  // mpc thread's scratch
   std::uint64_t seen_request_ = 0;
   bool stop_sent_ = false;
-  bool fresh_ = false;          // Step made a solution that Publish has not published yet
-  bool have_solution_ = false;  // rt side: a solution was fetched
+  bool fresh_ = false;  // Step made a solution that Publish has not published yet
   std::uint64_t sequence_ = 0;
   std::atomic<std::uint64_t> solves_{0};
   std::atomic<std::uint64_t> failures_{0};
