@@ -240,6 +240,46 @@ TEST(ScenarioLoader, RefusesAnEmptyLiftList) {
   EXPECT_EQ(Refusal(empty), "test.yaml:35: foot_lifts: wrong length: got a list of 0, allowed a list of 1..64 maps");
 }
 
+// ---- walk (the operator's walk for the daemon controller) ----
+
+const std::string kWalk = kValid + R"(walk:
+  start: 2.0
+  direction: [0.6, 0.8]
+)";
+
+TEST(ScenarioLoader, WalkLoadsWithItsDirectionNormalised) {
+  const Scenario s = ParseScenario(Replace(kWalk, "[0.6, 0.8]", "[0.3, 0.4]"), "test.yaml");
+  ASSERT_TRUE(s.walk.has_value());
+  EXPECT_EQ(s.walk->start, std::chrono::seconds(2));
+  EXPECT_DOUBLE_EQ(s.walk->direction_B[0], 0.6);
+  EXPECT_DOUBLE_EQ(s.walk->direction_B[1], 0.8);
+}
+
+TEST(ScenarioLoader, WalkIsOptional) {
+  EXPECT_FALSE(ParseScenario(kValid, "test.yaml").walk.has_value());
+}
+
+TEST(ScenarioLoader, RefusesAWalkThatStartsAtTheEndOfTheRun) {
+  EXPECT_EQ(Refusal(Replace(kWalk, "start: 2.0", "start: 10")),
+            "test.yaml:36: walk.start: out of range: got 10, allowed [0, 10)");
+}
+
+TEST(ScenarioLoader, RefusesAWalkDirectionTooShortToGiveADirection) {
+  EXPECT_EQ(Refusal(Replace(kWalk, "[0.6, 0.8]", "[0.05, 0.0]")),
+            "test.yaml:37: walk.direction: too short to give a direction: got [0.05, 0], "
+            "allowed a norm >= 0.1");
+}
+
+TEST(ScenarioLoader, RefusesAWalkDirectionOutOfRange) {
+  EXPECT_EQ(Refusal(Replace(kWalk, "[0.6, 0.8]", "[2.0, 0.0]")),
+            "test.yaml:37: walk.direction[0]: out of range: got 2.0, allowed [-1, 1]");
+}
+
+TEST(ScenarioLoader, RefusesAnUnknownWalkKey) {
+  EXPECT_EQ(Refusal(kWalk + "  speed: 0.1\n"),
+            "test.yaml:38: walk.speed: unknown key: got speed, allowed one of {start, direction}");
+}
+
 TEST(ScenarioLoader, RefusesAMissingFile) {
   try {
     LoadScenario(ScenarioFile("no_such_scenario"));
