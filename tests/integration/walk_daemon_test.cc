@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include <gtest/gtest.h>
 
@@ -17,17 +18,14 @@
 #include "model/algorithms.h"
 #include "sim/daemon_controller.h"
 #include "sim/simulation.h"
+#include "tests/sim/sim_test_util.h"
 
 namespace surefoot::daemon {
 namespace {
 
 using std::chrono::nanoseconds;
 
-const model::RobotModel& Aliengo() {
-  static const model::RobotModel model =
-      model::RobotModel::LoadFromFile(SUREFOOT_SOURCE_DIR "/config/aliengo.urdf");
-  return model;
-}
+using sim::testing::Aliengo;
 
 double TiltDeg(const model::Matrix3& R_WB) {
   return std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0)) * 180.0 / M_PI;
@@ -35,13 +33,14 @@ double TiltDeg(const model::Matrix3& R_WB) {
 
 class WalkDaemonTest : public ::testing::Test {
  protected:
-  WalkDaemonTest()
+  /// `walk`: a scenario's walk for the controller to command by itself.
+  explicit WalkDaemonTest(std::optional<sim::ScenarioWalk> walk = std::nullopt)
       : robot_(config::LoadRobotConfig(SUREFOOT_SOURCE_DIR "/config/robot.yaml")),
         controller_config_(
             config::LoadControllerConfig(SUREFOOT_SOURCE_DIR "/config/controller.yaml")),
         simulation_(Aliengo(), sim::LoadSimConfig(SUREFOOT_SOURCE_DIR "/config/sim.yaml"),
                     sim::TerrainSpec{}, sim::StartPose{}, model::NominalStanceJoints(), 17),
-        controller_(Aliengo(), robot_, controller_config_, 9.81) {
+        controller_(Aliengo(), robot_, controller_config_, 9.81, DaemonConfig{}, walk) {
     simulation_.hardware().Init();
     simulation_.hardware().Configure();
     simulation_.hardware().Activate();
@@ -132,6 +131,25 @@ TEST_F(WalkDaemonTest, WalkCommandCrawlsForwardStrideAfterStrideAndStopEndsStand
   EXPECT_LT((truth().X_WB.translation() - stopped).head<2>().norm(), 0.03)
       << "standing still after the stop";
   EXPECT_LT(worst_tilt_deg_, 10.0);
+}
+
+// A scenario's walk (the demo's): the controller commands it itself, once its start has come and
+// the robot stands, and not before.
+class ScenarioWalkTest : public WalkDaemonTest {
+ protected:
+  static constexpr std::chrono::seconds kStart{4};
+  ScenarioWalkTest() : WalkDaemonTest(sim::ScenarioWalk{kStart, {1.0, 0.0}}) {}
+};
+
+TEST_F(ScenarioWalkTest, TheScenariosWalkStartsAtItsTimeOnceTheRobotStands) {
+  ASSERT_TRUE(RunUntilMode(ControlMode::kStanding, 3.0));
+  EXPECT_FALSE(RunUntil([](const DaemonState& s) { return s.mode == ControlMode::kWalking; },
+                        0.5))
+      << "walking before the scenario's start";
+  ASSERT_LT(measured_.stamp, kStart);
+  ASSERT_TRUE(RunUntilMode(ControlMode::kWalking, 3.0));
+  EXPECT_GE(measured_.stamp, kStart);
+  EXPECT_EQ(controller_.state().walk.request, 1u);
 }
 
 // A walk whose mpc loop never delivers a solution: after DaemonConfig::mpc_first_solution_timeout
