@@ -382,6 +382,38 @@ ControllerConfig LoadControllerConfig(const std::filesystem::path& file) {
   c.stand_up.kd = stand_up.GetDouble("kd", {0.0, 100.0});
   c.stand_up.damping_kd = stand_up.GetDouble("damping_kd", {0.0, 100.0});
 
+  const YamlMap terrain = root.GetMap("terrain");
+  const YamlMap map = terrain.GetMap("map");
+  TerrainMapConfig& m = c.terrain.map;
+  m.frame = map.GetString("frame");
+  // A DDS map names its frame in a bounded string; the controller's copy holds 31 bytes.
+  if (m.frame.size() > 31) map.Fail("frame", "not a frame name", m.frame, "1 to 31 characters");
+  m.max_age_s = map.GetDouble("max_age_s", Positive(10.0));
+  m.max_future_s = map.GetDouble("max_future_s", {0.0, 10.0});
+  m.max_resolution_m = map.GetDouble("max_resolution_m", Positive(1.0));
+  m.min_resolution_m = map.GetDouble(
+      "min_resolution_m", {.min = 0.0, .max = m.max_resolution_m, .min_exclusive = true});
+  m.max_abs_height_m = map.GetDouble("max_abs_height_m", Positive(1e4));
+  const YamlMap vfa = terrain.GetMap("vfa");
+  VfaConfig& v = c.terrain.vfa;
+  v.enabled = vfa.GetBool("enabled");
+  v.window_cells = vfa.GetInt("window_cells", 3, 31);
+  if (v.window_cells % 2 == 0) {
+    vfa.Fail("window_cells", "even (the reference needs a centre cell)",
+             std::to_string(v.window_cells), "an odd integer in [3, 31]");
+  }
+  v.max_height_stddev_m = vfa.GetDouble("max_height_stddev_m", Positive(1.0));
+  v.edge_radius_m = vfa.GetDouble("edge_radius_m", Positive(0.5));
+  v.edge_height_m = vfa.GetDouble("edge_height_m", Positive(1.0));
+  v.roughness_radius_m = vfa.GetDouble("roughness_radius_m", Positive(0.5));
+  v.max_roughness_m = vfa.GetDouble("max_roughness_m", Positive(1.0));
+  v.max_slope_rad = vfa.GetDouble("max_slope_rad", Positive(1.5));
+  v.min_leg_extension_m = vfa.GetDouble(
+      "min_leg_extension_m",
+      {.min = 0.0, .max = c.probing.max_leg_extension_m, .max_exclusive = true});
+  v.shin_radius_m = vfa.GetDouble("shin_radius_m", Positive(0.2));
+  v.swing_tolerance_m = vfa.GetDouble("swing_tolerance_m", {0.0, 0.1});
+
   root.Finish();
   return c;
 }

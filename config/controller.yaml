@@ -151,3 +151,51 @@ stand_up:
                     # model's kd range. SDK example (PARAMETERS.md 8).
   damping_kd: 2.0   # joint damping of the damping mode (zero stiffness), N m s/rad, [0, 100] and
                     # inside every motor model's kd range. Project.
+
+terrain:  # the elevation map in the loop and the Visual Foothold Adaptation (terrain/vfa.h). Paper
+          # II-A, II-B.5; VFA = Villarreal et al., RA-L 2019, "Fast and Continuous Foothold
+          # Adaptation for Dynamic Locomotion through CNNs" (its heuristic criteria).
+  map:    # maps as the controller takes them: the simulator's ray caster (sim/elevation_map.h),
+          # or on the robot DDS topic surefoot_elevation_map (daemon/map_intake.h)
+    frame: odom              # the frame every map must be in, the controller's odometry frame W;
+                             # a DDS map in another is refused. 1 to 31 characters. Project.
+    max_age_s: 0.5           # a map older than this is refused on arrival and not used by the VFA
+                             # (the safe region is then the whole plane, paper II-B.5), s,
+                             # (0, 10]. Project: five periods of the simulated 10 Hz map.
+    max_future_s: 0.1        # a DDS map stamped further ahead of the daemon's wall clock is
+                             # refused (clock skew), s, [0, 10]. Project.
+    min_resolution_m: 0.005  # a map's cell edge must lie in [min, max], m, (0, max_resolution_m].
+                             # Project (the simulated map's lower bound).
+    max_resolution_m: 0.2    # m, (0, 1]. Project: coarser cells than 20 cm cannot show a hole the
+                             # 5.3 cm foot could fall into.
+    max_abs_height_m: 100.0  # largest |height| of a known cell in the frame, m, (0, 1e4]. Project.
+  vfa:
+    enabled: true            # the VFA runs for map-aided walks (surefootctl walk --map, a
+                             # scenario walk's use_map); false: every walk is blind. true or
+                             # false. Paper II-B.5.
+    window_cells: 15         # foothold height map: map cells per side around each reference
+                             # foothold, odd integer [3, 31]. Paper II-A (15 x 15).
+    max_height_stddev_m: 0.02  # map uncertainty: a cell whose height's standard deviation exceeds
+                               # this is unsafe, m, (0, 1]. Paper II-A (map uncertainty); value:
+                               # project, about 7 x the simulated map's 3 mm noise.
+    edge_radius_m: 0.05      # edge proximity: a cell with an edge (a step of more than
+                             # edge_height_m, or an unknown cell) within this radius is unsafe, m,
+                             # (0, 0.5]. VFA; value: project, the 2.65 cm foot radius
+                             # (config/aliengo.urdf) and about one 2 cm cell.
+    edge_height_m: 0.03      # m, (0, 1]. Project: over 7 standard deviations of the difference of
+                             # two simulated map cells, a quarter of the planks' 12 cm.
+    roughness_radius_m: 0.04  # terrain roughness and slope: a plane is fitted over the cells
+                              # within this radius, m, (0, 0.5]. VFA; value: project, the foot's
+                              # footprint and a cell.
+    max_roughness_m: 0.02    # largest residual to that plane, m, (0, 1]. Project.
+    max_slope_rad: 0.35      # steepest safe plane, rad, (0, 1.5]. Project: 20 deg, inside the
+                             # 26.6 deg friction cone of mpc.friction_coefficient 0.5.
+    min_leg_extension_m: 0.15  # reach: thigh joint to foot centre at touch-down at least this
+                               # (and at most probing.max_leg_extension_m), m,
+                               # [0, probing.max_leg_extension_m). Project (a folded leg).
+    shin_radius_m: 0.02      # leg collision: the calf is a capsule of this radius from the knee
+                             # to the foot, m, (0, 0.2]. VFA; value: project, the calf's 2.1 x
+                             # 1.6 cm collision box (config/aliengo.urdf) and 1 cm of margin.
+    swing_tolerance_m: 0.01  # foot trajectory collision: how far the terrain may rise above the
+                             # swinging foot's lowest point, m, [0, 0.1]. VFA; value: project,
+                             # about 3 standard deviations of the simulated map's noise.

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <string>
 
 namespace surefoot::config {
 
@@ -131,6 +132,38 @@ struct StandUpConfig {
   double damping_kd = 2.0;  ///< damping mode, N m s/rad
 };
 
+/// Elevation maps as the controller takes them (section terrain.map): from the simulator's ray
+/// caster or, on the robot, from DDS (daemon/map_intake.h). A value.
+struct TerrainMapConfig {
+  std::string frame = "odom";     ///< the frame every map must be in (the odometry frame W)
+  double max_age_s = 0.5;         ///< older maps are refused on arrival and unused by the VFA, s
+  double max_future_s = 0.1;      ///< maps stamped further ahead of the daemon's clock: refused, s
+  double min_resolution_m = 0.005;  ///< cell edge range, m
+  double max_resolution_m = 0.2;
+  double max_abs_height_m = 100.0;  ///< |height| bound of a known cell, m
+};
+
+/// The Visual Foothold Adaptation (terrain/vfa.h), section terrain.vfa; the leg's longest reach
+/// is probing.max_leg_extension_m, the swing apex gait.step_height_m. A value.
+struct VfaConfig {
+  bool enabled = true;               ///< false: every walk is blind
+  int window_cells = 15;             ///< foothold height map cells per side (odd)
+  double max_height_stddev_m = 0.02;
+  double edge_radius_m = 0.05;
+  double edge_height_m = 0.03;
+  double roughness_radius_m = 0.04;
+  double max_roughness_m = 0.02;
+  double max_slope_rad = 0.35;
+  double min_leg_extension_m = 0.15;
+  double shin_radius_m = 0.02;
+  double swing_tolerance_m = 0.01;
+};
+
+struct TerrainConfig {
+  TerrainMapConfig map;
+  VfaConfig vfa;
+};
+
 /// Number of shooting intervals over the MPC horizon: ceil(horizon / dt - 1e-9), the last one
 /// shorter when dt does not divide the horizon: 1.0 s / 0.015 s -> 67
 /// intervals, 66 of 0.015 s and a last one of 0.010 s. Precondition: horizon_s >= dt_s > 0.
@@ -149,6 +182,7 @@ struct ControllerConfig {
   WbcConfig wbc;
   BalanceConfig balance;
   StandUpConfig stand_up;
+  TerrainConfig terrain;
 };
 
 }  // namespace surefoot::config

@@ -183,7 +183,7 @@ TEST_F(ConfigLoaderTest, UnknownTopLevelKeyIsRefused) {
   EXPECT_EQ(ControllerError(text),
             ControllerPrefix(LineOf(text, "extra_section")) +
                 "extra_section: unknown key: got extra_section, allowed one of {loops, gait, mpc, "
-                "probing, estimation, wbc, balance, stand_up}");
+                "probing, estimation, wbc, balance, stand_up, terrain}");
 }
 
 TEST_F(ConfigLoaderTest, UnknownNestedKeyIsRefused) {
@@ -729,6 +729,53 @@ INSTANTIATE_TEST_SUITE_P(ShippedFiles, EveryKeyTest,
                            const std::string name = param_info.param.name;
                            return name.substr(0, name.find("."));
                          });
+
+
+// ---- the terrain section (elevation map and VFA) ----
+
+TEST_F(ConfigLoaderTest, ShippedControllerHoldsTheTerrainFigures) {
+  const TerrainConfig t = LoadControllerConfig(kConfigDir / "controller.yaml").terrain;
+  EXPECT_EQ(t.map.frame, "odom");
+  EXPECT_EQ(t.map.max_age_s, 0.5);
+  EXPECT_EQ(t.map.min_resolution_m, 0.005);
+  EXPECT_EQ(t.map.max_resolution_m, 0.2);
+  EXPECT_TRUE(t.vfa.enabled);
+  EXPECT_EQ(t.vfa.window_cells, 15);  // the paper's 15 x 15 foothold height map
+  EXPECT_EQ(t.vfa.edge_radius_m, 0.05);
+  EXPECT_EQ(t.vfa.swing_tolerance_m, 0.01);
+}
+
+TEST_F(ConfigLoaderTest, EvenVfaWindowIsRefused) {
+  const std::string text = Replace(controller_text_, "window_cells: 15", "window_cells: 14");
+  EXPECT_EQ(ControllerError(text),
+            ControllerPrefix(LineOf(text, "window_cells: 14")) +
+                "terrain.vfa.window_cells: even (the reference needs a centre cell): got 14, "
+                "allowed an odd integer in [3, 31]");
+}
+
+TEST_F(ConfigLoaderTest, VfaReachBeyondTheProbingLegExtensionIsRefused) {
+  const std::string text =
+      Replace(controller_text_, "min_leg_extension_m: 0.15", "min_leg_extension_m: 0.5");
+  EXPECT_EQ(ControllerError(text),
+            ControllerPrefix(LineOf(text, "min_leg_extension_m: 0.5")) +
+                "terrain.vfa.min_leg_extension_m: out of range: got 0.5, allowed [0, 0.46)");
+}
+
+TEST_F(ConfigLoaderTest, MapResolutionRangeInTheWrongOrderIsRefused) {
+  const std::string text =
+      Replace(controller_text_, "min_resolution_m: 0.005", "min_resolution_m: 0.3");
+  EXPECT_EQ(ControllerError(text),
+            ControllerPrefix(LineOf(text, "min_resolution_m: 0.3")) +
+                "terrain.map.min_resolution_m: out of range: got 0.3, allowed (0, 0.2]");
+}
+
+TEST_F(ConfigLoaderTest, MapFrameNameTooLongForAMapIsRefused) {
+  const std::string name(32, 'f');
+  const std::string text = Replace(controller_text_, "frame: odom", "frame: " + name);
+  EXPECT_EQ(ControllerError(text),
+            ControllerPrefix(LineOf(text, "frame: fff")) + "terrain.map.frame: not a frame name: got " +
+                name + ", allowed 1 to 31 characters");
+}
 
 }  // namespace
 }  // namespace surefoot::config
