@@ -7,7 +7,7 @@ set(SUREFOOT_SIM_TERRAIN_SOURCES
     terrain.cc
     scenario.cc
     elevation_map.cc)
-set(SUREFOOT_SIM_TERRAIN_DEPS surefoot::config PkgConfig::ODE Eigen3::Eigen)
+set(SUREFOOT_SIM_TERRAIN_DEPS surefoot::config surefoot::terrain PkgConfig::ODE Eigen3::Eigen)
 # ---- end simterrain ----
 
 # ---- world, robot, hardware, runner (branch simworld) ----
@@ -31,7 +31,8 @@ surefoot_add_library(sim
 
 # The bridge to the daemon's controller assembly (sim::Controller over daemon::LockStepScheduler):
 # the sim library itself must not depend on daemon/.
-surefoot_add_library(sim_daemon SOURCES daemon_controller.cc DEPS surefoot::sim surefoot::daemon)
+surefoot_add_library(sim_daemon SOURCES daemon_controller.cc sim_map_feed.cc vfa_command.cc
+  DEPS surefoot::sim surefoot::daemon)
 
 # The motor-bus emulator (surefoot-sim emulate) speaks hal/can's codecs over its sockets.
 if(TARGET surefoot_hal_can)

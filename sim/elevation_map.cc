@@ -41,49 +41,80 @@ ElevationMapper::ElevationMapper(const Terrain& terrain, const ElevationMapSetti
   grid_.rows = std::max(1, static_cast<int>(std::lround(settings.length / settings.resolution)));
   grid_.cols = std::max(1, static_cast<int>(std::lround(settings.width / settings.resolution)));
   grid_.heights.assign(static_cast<std::size_t>(grid_.rows * grid_.cols), kNaN);
+  sweep_ = grid_;
+  next_row_ = sweep_.rows;
 }
 
 ElevationMapper::~ElevationMapper() { dGeomDestroy(ray_); }
 
-bool ElevationMapper::Update(std::chrono::nanoseconds t, const Eigen::Isometry3d& X_WB) {
+bool ElevationMapper::Due(std::chrono::nanoseconds t) {
   if (t < next_update_) return false;
   if (next_update_ == std::chrono::nanoseconds::min()) {
     next_update_ = t + period_;
   } else {
     while (next_update_ <= t) next_update_ += period_;  // keep the phase of the schedule
   }
-  const Eigen::Vector3d p_WB = X_WB.translation();
-  const double res = grid_.resolution;
+  return true;
+}
+
+void ElevationMapper::Place(HeightGrid* grid, const Eigen::Vector3d& p_WB) const {
+  const double res = grid->resolution;
   // Whole-cell steps: cell centres stay on the world lattice k * resolution.
-  grid_.origin_x = (std::round(p_WB.x() / res) - grid_.rows / 2) * res;
-  grid_.origin_y = (std::round(p_WB.y() / res) - grid_.cols / 2) * res;
-  const double z_top = p_WB.z() + settings_.max_height;
-  const double z_bottom = p_WB.z() - settings_.max_depth;
-  std::fill(grid_.heights.begin(), grid_.heights.end(), -std::numeric_limits<double>::infinity());
-  CastAll(z_top, z_bottom);
-  const double sigma = settings_.noise_stddev;
-  for (double& h : grid_.heights) {
-    if (h >= z_bottom) {
-      if (sigma > 0.0) h += sigma * rng_.Gaussian();
-    } else {
-      h = kNaN;  // nothing seen within range: a hole, or out of range
-    }
-  }
+  grid->origin_x = (std::round(p_WB.x() / res) - grid->rows / 2) * res;
+  grid->origin_y = (std::round(p_WB.y() / res) - grid->cols / 2) * res;
+}
+
+bool ElevationMapper::Update(std::chrono::nanoseconds t, const Eigen::Isometry3d& X_WB) {
+  if (!Due(t)) return false;
+  const Eigen::Vector3d p_WB = X_WB.translation();
+  Place(&grid_, p_WB);
+  z_top_ = p_WB.z() + settings_.max_height;
+  z_bottom_ = p_WB.z() - settings_.max_depth;
+  CastRows(&grid_, 0, grid_.rows);
   grid_.stamp = t;
   return true;
 }
 
-void ElevationMapper::CastAll(double z_top, double z_bottom) {
+bool ElevationMapper::StartSweep(std::chrono::nanoseconds t, const Eigen::Isometry3d& X_WB) {
+  if (!Due(t)) return false;
+  const Eigen::Vector3d p_WB = X_WB.translation();
+  Place(&sweep_, p_WB);
+  z_top_ = p_WB.z() + settings_.max_height;
+  z_bottom_ = p_WB.z() - settings_.max_depth;
+  sweep_.stamp = t;
+  sweep_pose_ = X_WB;
+  next_row_ = 0;
+  return true;
+}
+
+bool ElevationMapper::ContinueSweep(int rows) {
+  if (!sweeping()) return false;
+  const int end = std::min(sweep_.rows, next_row_ + std::max(1, rows));
+  CastRows(&sweep_, next_row_, end);
+  next_row_ = end;
+  if (sweeping()) return false;
+  std::swap(grid_, sweep_);  // swaps the vectors' buffers: no allocation
+  sweep_.rows = grid_.rows;  // (same shape)
+  next_row_ = sweep_.rows;
+  return true;
+}
+
+void ElevationMapper::CastRows(HeightGrid* grid, int row_begin, int row_end) {
   const int n = settings_.rays_per_cell_side;
-  const double res = grid_.resolution;
+  const double res = grid->resolution;
   const double step = res / n;
-  const int rays_x = grid_.rows * n;
-  const int rays_y = grid_.cols * n;
+  const int rays_y = grid->cols * n;
+  const double z_top = z_top_, z_bottom = z_bottom_;
   // Sub-ray (a, b) runs down through x = x_base + a step, y = y_base + b step, in cell (a/n, b/n).
-  const double x_base = grid_.origin_x - 0.5 * res + 0.5 * step;
-  const double y_base = grid_.origin_y - 0.5 * res + 0.5 * step;
-  const int cols = grid_.cols;
-  double* heights = grid_.heights.data();
+  const double x_base = grid->origin_x - 0.5 * res + 0.5 * step;
+  const double y_base = grid->origin_y - 0.5 * res + 0.5 * step;
+  const int cols = grid->cols;
+  double* heights = grid->heights.data();
+  std::fill(heights + static_cast<std::ptrdiff_t>(row_begin) * cols,
+            heights + static_cast<std::ptrdiff_t>(row_end) * cols,
+            -std::numeric_limits<double>::infinity());
+  const int ray_begin = row_begin * n;
+  const int ray_end = row_end * n;  // exclusive
 
   for (dGeomID geom : terrain_.geoms()) {
     if (dGeomGetClass(geom) == dPlaneClass) {
@@ -91,7 +122,7 @@ void ElevationMapper::CastAll(double z_top, double z_bottom) {
       dVector4 plane;  // a x + b y + c z = d
       dGeomPlaneGetParams(geom, plane);
       if (plane[2] <= 0.0) continue;  // seen edge-on or from below
-      for (int a = 0; a < rays_x; ++a) {
+      for (int a = ray_begin; a < ray_end; ++a) {
         const double x = x_base + a * step;
         double* row = heights + (a / n) * cols;
         for (int b = 0; b < rays_y; ++b) {
@@ -106,8 +137,9 @@ void ElevationMapper::CastAll(double z_top, double z_bottom) {
     dGeomGetAABB(geom, aabb);
     if (aabb[5] < z_bottom || aabb[4] > z_top) continue;
     int a0 = 0, a1 = -1, b0 = 0, b1 = -1;
-    RayIndexRange(aabb[0], aabb[1], x_base, step, rays_x, &a0, &a1);
+    RayIndexRange(aabb[0], aabb[1], x_base, step, ray_end, &a0, &a1);
     RayIndexRange(aabb[2], aabb[3], y_base, step, rays_y, &b0, &b1);
+    a0 = std::max(a0, ray_begin);
     if (a0 > a1 || b0 > b1) continue;
     const double start = std::min(aabb[5] + kRayMargin, z_top);
     const double end = std::max(aabb[4] - kRayMargin, z_bottom);
@@ -123,6 +155,37 @@ void ElevationMapper::CastAll(double z_top, double z_bottom) {
         }
       }
     }
+  }
+  const double sigma = settings_.noise_stddev;
+  for (double* h = heights + static_cast<std::ptrdiff_t>(row_begin) * cols;
+       h < heights + static_cast<std::ptrdiff_t>(row_end) * cols; ++h) {
+    if (*h >= z_bottom) {
+      if (sigma > 0.0) *h += sigma * rng_.Gaussian();
+    } else {
+      *h = kNaN;  // nothing seen within range: a hole, or out of range
+    }
+  }
+}
+
+void ToControllerMap(const HeightGrid& grid, const Eigen::Isometry3d& X_SimB,
+                     const Eigen::Isometry3d& X_WB, double noise_stddev, std::string_view frame,
+                     std::uint64_t sequence, terrain::ElevationMap* out) {
+  const Eigen::Vector3d shift = X_WB.translation() - X_SimB.translation();
+  const int cells = std::min(grid.rows * grid.cols, terrain::ElevationMap::kMaxCells);
+  out->SetFrameName(frame);
+  out->sequence = sequence;
+  out->stamp = grid.stamp;
+  out->origin_x = grid.origin_x + shift.x();
+  out->origin_y = grid.origin_y + shift.y();
+  out->resolution = grid.resolution;
+  out->rows = cells == grid.rows * grid.cols ? grid.rows : 0;  // too large: an empty map
+  out->cols = grid.cols;
+  const auto variance = static_cast<float>(noise_stddev * noise_stddev);
+  for (int k = 0; k < cells; ++k) {
+    const double h = grid.heights[static_cast<std::size_t>(k)];
+    const auto index = static_cast<std::size_t>(k);
+    out->heights[index] = static_cast<float>(h + shift.z());
+    out->variances[index] = std::isfinite(h) ? variance : std::numeric_limits<float>::quiet_NaN();
   }
 }
 

@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -19,6 +20,7 @@
 #include "sim/elevation_map_settings.h"
 #include "sim/terrain.h"
 #include "sim/terrain_random.h"
+#include "terrain/elevation_map.h"
 
 namespace surefoot::sim {
 
@@ -59,20 +61,60 @@ class ElevationMapper {
   /// did. Allocates nothing. Cost: about one ray-geom test per ray and terrain geom over it.
   bool Update(std::chrono::nanoseconds t, const Eigen::Isometry3d& X_WB);
 
+  /// The same map made over several calls, so that no single call costs more than a slice of
+  /// rows (surefootd --hal sim casts on the thread that steps the world, its rt thread):
+  /// StartSweep begins a map around X_WB when `t` has reached the next update time (as Update
+  /// does) and casts nothing; each ContinueSweep casts the next `rows` rows of it (with their
+  /// noise) and returns true once the sweep is complete, when map() becomes the new map, stamped
+  /// with the sweep's start time. A sweep in progress leaves map() as it was. Allocates nothing.
+  bool StartSweep(std::chrono::nanoseconds t, const Eigen::Isometry3d& X_WB);
+  bool ContinueSweep(int rows);
+  /// Drops the sweep in progress (map() stays the last complete map).
+  void CancelSweep() { next_row_ = sweep_.rows; }
+  /// Whether a sweep is in progress, and the base pose it started from.
+  bool sweeping() const { return next_row_ < sweep_.rows; }
+  const Eigen::Isometry3d& sweep_pose() const { return sweep_pose_; }
+
   /// The latest map (all NaN before the first update).
   const HeightGrid& map() const { return grid_; }
   const ElevationMapSettings& settings() const { return settings_; }
 
  private:
-  void CastAll(double z_top, double z_bottom);
+  bool Due(std::chrono::nanoseconds t);
+  void Place(HeightGrid* grid, const Eigen::Vector3d& p_WB) const;
+  // Casts rows [row_begin, row_end) of `grid` (from -inf) and turns them into heights with noise
+  // or NaN.
+  void CastRows(HeightGrid* grid, int row_begin, int row_end);
 
   const Terrain& terrain_;
   ElevationMapSettings settings_;
   TerrainRng rng_;
   HeightGrid grid_;
+  HeightGrid sweep_;  // the map a sweep is filling; swapped into grid_ when complete
+  int next_row_ = 0;  // of sweep_; sweep_.rows when no sweep is in progress
+  double z_top_ = 0.0, z_bottom_ = 0.0;  // of the grid being cast
+  Eigen::Isometry3d sweep_pose_ = Eigen::Isometry3d::Identity();
   std::chrono::nanoseconds period_;
   std::chrono::nanoseconds next_update_{std::chrono::nanoseconds::min()};
   dGeomID ray_;
 };
+
+/// The seed of a run's elevation-map noise, from the run's seed (its own stream, so that feeding
+/// the map does not change the world's, terrain's or sensors' draws).
+inline std::uint64_t ElevationMapSeed(std::uint64_t run_seed) {
+  return run_seed ^ 0x6d61702d6e6f6973ULL;  // "map-nois"
+}
+
+/// The simulated map as the controller sees it (terrain::ElevationMap): registered in the
+/// controller's odometry frame W with the pose the controller estimated, as a depth-camera map on
+/// the robot is registered with its odometry. The sensor saw the terrain from the true base pose
+/// X_SimB (S: the simulator's world); the controller believed itself at X_WB. The grid moves by
+/// p_WB - p_SimB; the rotation between the frames is left out (both take their yaw from the
+/// IMU, which the simulated one gives without drift, sim/sensors.h), so the grid keeps its axes.
+/// Each known cell's variance is noise_stddev^2 (the sensor's own noise); unknown cells are NaN
+/// in both. Allocates nothing.
+void ToControllerMap(const HeightGrid& grid, const Eigen::Isometry3d& X_SimB,
+                     const Eigen::Isometry3d& X_WB, double noise_stddev, std::string_view frame,
+                     std::uint64_t sequence, terrain::ElevationMap* out);
 
 }  // namespace surefoot::sim

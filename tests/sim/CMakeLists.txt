@@ -34,6 +34,11 @@ surefoot_add_gtest(sim_daemon_controller_alloc_test
   SOURCES daemon_controller_alloc_test.cc
   DEPS surefoot::sim_daemon
   LABELS sim)
+# The simulated elevation map fed to the controller (surefootd --hal sim and lock-step).
+surefoot_add_gtest(sim_map_feed_test
+  SOURCES sim_map_feed_test.cc
+  DEPS surefoot::sim_daemon
+  LABELS sim)
 surefoot_add_gtest(sim_simulation_test
   SOURCES simulation_test.cc
   DEPS surefoot::sim_daemon

@@ -150,5 +150,65 @@ TEST(ElevationMap, NoiseIsSeeded) {
   EXPECT_NE(a.map().heights, c.map().heights);
 }
 
+
+TEST(ElevationMap, ASweepMakesTheSameMapAsAnUpdateAndShowsItOnlyWhenComplete) {
+  TestWorld w;
+  PlankFieldSpec s = Planks();
+  s.missing = {3, 4};
+  const Terrain& t = w.Build(TerrainSpec{.field = s}, 1);
+  ElevationMapper whole(t, ElevationMapSettings{}, 7);
+  ElevationMapper swept(t, ElevationMapSettings{}, 7);
+  const Eigen::Isometry3d X_WB = BaseAt(1.5, 0.0, 0.52);
+  ASSERT_TRUE(whole.Update(milliseconds(40), X_WB));
+  ASSERT_TRUE(swept.StartSweep(milliseconds(40), X_WB));
+  EXPECT_FALSE(swept.StartSweep(milliseconds(60), X_WB));  // not due again before 140 ms
+  int calls = 1;
+  while (!swept.ContinueSweep(7)) {
+    ++calls;
+    EXPECT_TRUE(swept.sweeping());
+    EXPECT_EQ(swept.map().stamp, std::chrono::nanoseconds(-1));  // the old map until complete
+  }
+  EXPECT_EQ(calls, 15);  // 100 rows, 7 at a time
+  EXPECT_FALSE(swept.sweeping());
+  EXPECT_EQ(swept.map().stamp, milliseconds(40));
+  EXPECT_EQ(swept.map().origin_x, whole.map().origin_x);
+  // Same rays, same noise draws in the same order.
+  ASSERT_EQ(swept.map().heights.size(), whole.map().heights.size());
+  for (std::size_t k = 0; k < whole.map().heights.size(); ++k) {
+    const double a = whole.map().heights[k], b = swept.map().heights[k];
+    ASSERT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << k;
+  }
+}
+
+TEST(ElevationMap, TheControllersMapIsRegisteredWithItsOdometry) {
+  TestWorld w;
+  PlankFieldSpec s = Planks();
+  s.missing = {3};
+  const Terrain& t = w.Build(TerrainSpec{.field = s}, 1);
+  ElevationMapper mapper(t, ElevationMapSettings{}, 7);
+  const Eigen::Isometry3d X_SimB = BaseAt(1.5, 0.0, 0.52);
+  mapper.Update(milliseconds(200), X_SimB);
+  // The controller believes itself 1.5 m back and 0.12 m lower (its odometry starts at the
+  // origin, on the ground it stands on) and 1 cm to the left.
+  const Eigen::Isometry3d X_WB = BaseAt(0.0, 0.01, 0.40);
+  auto map = std::make_unique<terrain::ElevationMap>();
+  ToControllerMap(mapper.map(), X_SimB, X_WB, 0.003, "odom", 12, map.get());
+  EXPECT_EQ(map->frame_name(), "odom");
+  EXPECT_EQ(map->sequence, 12u);
+  EXPECT_EQ(map->stamp, milliseconds(200));
+  EXPECT_EQ(map->rows, 100);
+  EXPECT_EQ(map->cols, 100);
+  EXPECT_NEAR(map->origin_x, mapper.map().origin_x - 1.5, 1e-12);
+  EXPECT_NEAR(map->origin_y, mapper.map().origin_y + 0.01, 1e-12);
+  // The planks at 0 in W, the missing plank's floor 12 cm below; variances the sensor's noise.
+  const double plank = map->HeightAt(1.4 - 1.5, -0.12 + 0.01);
+  const double hole = map->HeightAt(1.38 - 1.5, 0.12 + 0.01);
+  EXPECT_NEAR(plank, 0.0, 5 * kSigma);
+  EXPECT_NEAR(hole, -kTop, 5 * kSigma);
+  int i = 0, j = 0;
+  ASSERT_TRUE(map->FindCell(1.4 - 1.5, -0.12 + 0.01, &i, &j));
+  EXPECT_FLOAT_EQ(static_cast<float>(map->variance(i, j)), static_cast<float>(kSigma * kSigma));
+}
+
 }  // namespace
 }  // namespace surefoot::sim

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <memory>
 #include <new>
 
 #include "sim/elevation_map.h"
@@ -65,6 +66,32 @@ TEST(TerrainAllocation, ElevationMapUpdateAllocatesNothing) {
   }
   const long after = g_allocations.load();
   EXPECT_EQ(updates, 5);
+  EXPECT_EQ(after - before, 0);
+}
+
+
+TEST(TerrainAllocation, ElevationMapSweepAndRegistrationAllocateNothing) {
+  testing::TestWorld w;
+  PlankFieldSpec planks;
+  planks.missing = {2};
+  const Terrain& t = w.Build(TerrainSpec{.field = planks}, 1);
+  ElevationMapper mapper(t, ElevationMapSettings{}, 7);
+  auto map = std::make_unique<terrain::ElevationMap>();
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.translation() = Eigen::Vector3d(1.5, 0.0, 0.52);
+  const long before = g_allocations.load();
+  int maps = 0;
+  for (int k = 0; k < 5; ++k) {
+    X_WB.translation().x() += 0.05;
+    if (!mapper.StartSweep(std::chrono::milliseconds(100 * k), X_WB)) continue;
+    while (!mapper.ContinueSweep(9)) {
+    }
+    ToControllerMap(mapper.map(), X_WB, Eigen::Isometry3d::Identity(), 0.003, "odom", ++maps,
+                    map.get());
+  }
+  const long after = g_allocations.load();
+  EXPECT_EQ(maps, 5);
+  EXPECT_EQ(map->rows, 100);
   EXPECT_EQ(after - before, 0);
 }
 

@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// The simulated elevation map fed to a running daemon (library surefoot::sim_daemon): for
+/// `surefootd --hal sim`, whose rt thread steps the in-process world inside hal Read. A post-step
+/// hook of the world sweeps the ray caster (sim/elevation_map.h) over the terrain in slices, a
+/// few rows per physics step so that one map is spread over most of its period instead of
+/// stalling one rt cycle, registers each complete map with the controller's odometry at the
+/// sweep's start (sim::ToControllerMap) and publishes it on a MapSource (daemon/map_source.h),
+/// of which the feed is the only writer.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "daemon/map_source.h"
+#include "sim/elevation_map.h"
+#include "sim/simulation.h"
+
+namespace surefoot::sim {
+
+/// An identity (non-copyable). `sim` and `sink` must outlive it.
+class SimMapFeed {
+ public:
+  /// The controller's estimate of its base pose in its odometry frame W now, or false while it
+  /// has none (the sweep is then skipped). Called on the thread that steps the world.
+  using Odometry = std::function<bool(Eigen::Isometry3d* X_WB)>;
+
+  /// Adds the hook to sim's world. `settings` as LoadScenario validates them; maps are stamped
+  /// in simulated time (the daemon's clock under --hal sim) and named `frame`.
+  SimMapFeed(Simulation& sim, const ElevationMapSettings& settings, std::uint64_t seed,
+             std::string frame, daemon::MapSource& sink, Odometry odometry);
+  SimMapFeed(const SimMapFeed&) = delete;
+  SimMapFeed& operator=(const SimMapFeed&) = delete;
+  /// Removes the hook.
+  ~SimMapFeed();
+
+  /// Rows of the map cast per physics step.
+  int rows_per_step() const { return rows_per_step_; }
+  /// Any thread: maps published, and sweeps skipped for want of odometry.
+  std::uint64_t published() const { return published_.load(std::memory_order_relaxed); }
+  std::uint64_t skipped() const { return skipped_.load(std::memory_order_relaxed); }
+
+ private:
+  void OnStep();
+
+  Simulation& sim_;
+  ElevationMapper mapper_;
+  std::string frame_;
+  daemon::MapSource& sink_;
+  Odometry odometry_;
+  int rows_per_step_ = 1;
+  int hook_ = 0;
+  Eigen::Isometry3d X_WB_at_start_ = Eigen::Isometry3d::Identity();
+  std::atomic<std::uint64_t> published_{0};
+  std::atomic<std::uint64_t> skipped_{0};
+};
+
+}  // namespace surefoot::sim
