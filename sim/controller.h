@@ -8,10 +8,14 @@
 #include <chrono>
 #include <string_view>
 
+#include <Eigen/Geometry>
+
 #include "hal/hardware.h"
 #include "sim/ground_truth.h"
 
 namespace surefoot::sim {
+
+struct HeightGrid;  // sim/elevation_map.h
 
 /// What a controller says it is doing, for the run's metrics (the runner judges it with the
 /// ground truth): a value. A controller without a balance mode reports the defaults.
@@ -45,6 +49,14 @@ class Controller {
   /// Ground truth before the coming Step, only when the run asks for it (`--truth-to-controller`,
   /// for debugging a controller against a perfect estimate); never otherwise. Default: ignored.
   virtual void ObserveGroundTruth(const RobotTruth& /*truth*/) {}
+
+  /// A new simulated elevation map before the coming Step, when the run feeds one (a map-aided
+  /// walk): `grid` as the ray caster made it in the simulator's world, sensed from the true base
+  /// pose X_SimB, with Gaussian noise of `noise_stddev` m per cell. The controller registers it
+  /// with its own estimate (sim::ToControllerMap), as a robot registers a depth-camera map with
+  /// its odometry. Default: ignored. Not real-time (called at the map's rate, about 10 Hz).
+  virtual void ObserveElevationMap(const HeightGrid& /*grid*/, const Eigen::Isometry3d& /*X_SimB*/,
+                                   double /*noise_stddev*/) {}
 
   /// What it is doing after the last Step. Default: nothing to report.
   virtual ControllerActivity activity() const { return {}; }

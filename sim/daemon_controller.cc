@@ -1,5 +1,7 @@
 #include "sim/daemon_controller.h"
 
+#include "sim/elevation_map.h"
+
 namespace surefoot::sim {
 
 DaemonController::DaemonController(const model::RobotModel& model,
@@ -44,11 +46,26 @@ void DaemonController::Step(std::chrono::nanoseconds t, const hal::RobotState& s
     daemon::ValidatedCommand walk;
     walk.kind = daemon::CommandKind::kWalk;
     walk.walk.probe = false;  // the MPC-only crawl: no probing state machine yet
+    walk.walk.use_map = walk_->use_map;
     walk.walk.direction_B = walk_->direction_B;
     Command(walk);
     walk_sent_ = true;
   }
   *command = scheduler_->Tick(t, state).command;
+}
+
+void DaemonController::ObserveElevationMap(const HeightGrid& grid, const Eigen::Isometry3d& X_SimB,
+                                           double noise_stddev) {
+  if (!scheduler_) return;
+  const daemon::EstimateSnapshot& estimate = scheduler_->state().estimate;
+  if (!estimate.valid) return;  // no odometry to register the map with yet
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.translation() = Eigen::Vector3d(estimate.p_WB[0], estimate.p_WB[1], estimate.p_WB[2]);
+  const auto& q = estimate.quaternion_WB;
+  X_WB.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  ToControllerMap(grid, X_SimB, X_WB, noise_stddev, controller_.terrain.map.frame, ++maps_made_,
+                  &maps_->BeginWrite());
+  maps_->Publish();
 }
 
 std::unique_ptr<Controller> MakeDaemonController(const ControllerContext& context) {

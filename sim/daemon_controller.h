@@ -17,6 +17,7 @@
 #include "daemon/daemon_config.h"
 #include "daemon/locomotion.h"
 #include "daemon/lockstep_scheduler.h"
+#include "daemon/map_source.h"
 #include "daemon/rt_cycle.h"
 #include "daemon/sequencer.h"
 #include "model/robot_model.h"
@@ -45,7 +46,15 @@ class DaemonController final : public Controller {
   /// validates: daemon::CommandValidator); the Sequencer applies it at its next step. Commands
   /// given between two supervisor steps: the latest wins, as with the bridge.
   void Command(const daemon::ValidatedCommand& command);
+  /// Registers the simulated map with the controller's estimate of its base pose (skipped while
+  /// there is none) and publishes it on map_source() in the frame terrain.map.frame.
+  void ObserveElevationMap(const HeightGrid& grid, const Eigen::Isometry3d& X_SimB,
+                           double noise_stddev) override;
   std::string_view name() const override { return "daemon"; }
+
+  /// The controller's elevation maps (the reader is the probing state machine's SEND step: it
+  /// must be the only one). Published by ObserveElevationMap.
+  daemon::MapSource& map_source() { return *maps_; }
 
   /// The rt cycle's state after the last Step. Precondition: Reset was called.
   const daemon::DaemonState& state() const { return scheduler_->state(); }
@@ -63,6 +72,8 @@ class DaemonController final : public Controller {
   std::uint64_t commands_sent_ = 0;
   std::optional<ScenarioWalk> walk_;
   bool walk_sent_ = false;
+  std::unique_ptr<daemon::MapSource> maps_ = std::make_unique<daemon::MapSource>();
+  std::uint64_t maps_made_ = 0;
   std::optional<daemon::Sequencer> sequencer_;
   std::optional<daemon::LockStepScheduler> scheduler_;
 };

@@ -47,6 +47,10 @@ struct FootLift {
 struct ScenarioWalk {
   std::chrono::nanoseconds start{0};          ///< simulated time of the command
   std::array<double, 2> direction_B{1.0, 0.0};  ///< unit, in the base heading frame (x forward)
+  /// Optional key `use_map` (default false): a map-aided walk (the simulated elevation map is fed
+  /// to the controller, and the VFA adapts the footholds), as `surefootctl walk --map`; false:
+  /// blind, as `--blind`. `surefoot-sim run --map / --blind` override it.
+  bool use_map = false;
 };
 
 /// One scenario: a value.

@@ -12,6 +12,7 @@
 #include "config/config_loader.h"
 #include "config/yaml_reader.h"
 #include "model/algorithms.h"
+#include "sim/elevation_map.h"
 #include "sim/scenario.h"
 #include "sim/sim_config.h"
 #include "sim/simulation.h"
@@ -172,7 +173,8 @@ class BalanceRecorder {
 std::string UsageText() {
   return "usage: surefoot-sim run SCENARIO [--seed N] [--out DIR] [--duration S]\n"
          "                        [--controller daemon|wbc] [--config DIR] [--telemetry-hz F]\n"
-         "                        [--truth-to-controller] [--quiet]\n"
+         "                        [--truth-to-controller] [--map | --blind] [--quiet]\n"
+         "       surefoot-sim vfa SCENARIO --at X,Y [--seed N] [--out FILE.json]\n"
          "       surefoot-sim --help\n"
          "\n"
          "Runs a scenario (config/scenarios/*.yaml) headless with a controller in lock-step\n"
@@ -192,10 +194,16 @@ std::string UsageText() {
          "  --telemetry-hz F      telemetry rows per simulated second, at most one per control\n"
          "                        cycle (default 50)\n"
          "  --truth-to-controller hand the controller the ground truth (debugging only)\n"
+         "  --map, --blind        the scenario walk map-aided (the simulated elevation map fed\n"
+         "                        to the controller) or blind, whatever its use_map says\n"
          "  --quiet               no progress lines on stderr\n"
          "\n"
          "Exit: 0 run ended (see metrics.json for the outcome), 1 bad scenario or config file,\n"
-         "2 bad arguments, 130 interrupted (Ctrl-C; what was recorded is written).\n";
+         "2 bad arguments, 130 interrupted (Ctrl-C; what was recorded is written).\n"
+         "\n"
+         "vfa: the foothold adaptation of the four next footholds with the base standing at\n"
+         "(X, Y) on the scenario's terrain (its elevation map, ray cast there), written as JSON\n"
+         "(default out/vfa.json) for sim/plots/vfa_plot.py.\n";
 }
 
 RunOptions ParseRunArguments(const std::vector<std::string>& args) {
@@ -235,6 +243,12 @@ RunOptions ParseRunArguments(const std::vector<std::string>& args) {
       options.telemetry_rate_hz = ParsePositive(flag, NeedValue(args, &i, flag, inline_value));
     } else if (flag == "--truth-to-controller" && !inline_value) {
       options.truth_to_controller = true;
+    } else if ((flag == "--map" || flag == "--blind") && !inline_value) {
+      const bool use_map = flag == "--map";
+      if (options.use_map && *options.use_map != use_map) {
+        throw UsageError("--map and --blind exclude each other");
+      }
+      options.use_map = use_map;
     } else if (flag == "--quiet" && !inline_value) {
       options.quiet = true;
     } else if (flag.rfind("-", 0) == 0 && flag.size() > 1) {
@@ -361,9 +375,15 @@ RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_
 
   const model::Vector12 q_stance(robot_config.nominal_stance.data());
   Simulation sim(model, config, scenario.terrain, scenario.start, q_stance, metrics.seed);
+  // --map / --blind decide over the scenario's walk; a map-aided walk is fed the ray caster's map.
+  Scenario run_scenario = scenario;
+  if (run_scenario.walk && options.use_map) run_scenario.walk->use_map = *options.use_map;
+  const bool use_map = run_scenario.walk && run_scenario.walk->use_map;
+  std::optional<ElevationMapper> mapper;
+  if (use_map) mapper.emplace(sim.terrain(), scenario.elevation_map, ElevationMapSeed(metrics.seed));
   const std::unique_ptr<Controller> made =
       make_controller(ControllerContext{model, robot_config, controller_config,
-                                        config.world.gravity_mps2, options.controller, scenario});
+                                        config.world.gravity_mps2, options.controller, run_scenario});
   Controller& controller = *made;
 
   // Lock-step: a whole number of physics steps per control cycle.
@@ -415,6 +435,10 @@ RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_
     }
     hardware.Read(&state);
     if (options.truth_to_controller) controller.ObserveGroundTruth(robot.truth());
+    if (mapper && mapper->Update(state.stamp, robot.truth().X_WB)) {
+      controller.ObserveElevationMap(mapper->map(), robot.truth().X_WB,
+                                     scenario.elevation_map.noise_stddev);
+    }
     controller.Step(state.stamp, state, &command);
     hardware.Write(command);
     for (int k = 0; k < steps_per_cycle; ++k) sim.Step();

@@ -42,6 +42,9 @@ struct RunOptions {
   double telemetry_rate_hz = 50.0;              ///< rows per simulated second, > 0; at most one
                                                 ///< row per control cycle
   bool truth_to_controller = false;             ///< hand the controller the ground truth too
+  /// --map / --blind: the scenario walk's use_map overridden (empty: as the scenario says). A
+  /// map-aided run feeds the controller the simulated elevation map at its rate.
+  std::optional<bool> use_map;
   bool quiet = false;                           ///< no progress lines
 };
 

@@ -58,3 +58,5 @@ walk:                        # optional: the operator's walk for the daemon cont
                              # probing state machine does not exist yet)
   start: 3.0                 # s of simulated time (later if the robot is not standing yet). [0, duration)
   direction: [1.0, 0.0]      # in the base heading frame, x forward; each in [-1, 1], norm >= 0.1
+  use_map: false             # blind (as --blind); true: the elevation map is fed to the controller
+                             # and the VFA adapts the footholds (--map). true or false; default false

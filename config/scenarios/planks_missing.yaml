@@ -54,3 +54,13 @@ terrain:
     length_before: 1.5       # m along x before the field. [0, 10]
     length_after: 1.2        # m along x after it. [0, 10]
     width: 0.8               # m along y, centred. [0.1, 10]
+
+walk:                        # optional: the operator's walk for the daemon controller, as
+                             # `surefootctl walk --no-probe --map --dir X,Y` (today the MPC-only
+                             # crawl: the probing state machine, whose SEND step calls the VFA,
+                             # comes next)
+  start: 3.0                 # s of simulated time (later if the robot is not standing yet). [0, duration)
+  direction: [1.0, 0.0]      # in the base heading frame, x forward; each in [-1, 1], norm >= 0.1
+  use_map: true              # map-aided: the elevation map is fed to the controller and the VFA
+                             # adapts the footholds (surefoot-sim run --blind for the comparison).
+                             # true or false; default false

@@ -277,7 +277,18 @@ TEST(ScenarioLoader, RefusesAWalkDirectionOutOfRange) {
 
 TEST(ScenarioLoader, RefusesAnUnknownWalkKey) {
   EXPECT_EQ(Refusal(kWalk + "  speed: 0.1\n"),
-            "test.yaml:38: walk.speed: unknown key: got speed, allowed one of {start, direction}");
+            "test.yaml:38: walk.speed: unknown key: got speed, allowed one of {start, direction, "
+            "use_map}");
+}
+
+TEST(ScenarioLoader, AWalkIsBlindUnlessItSaysUseMap) {
+  EXPECT_FALSE(ParseScenario(kWalk, "test.yaml").walk->use_map);
+  EXPECT_TRUE(ParseScenario(kWalk + "  use_map: true\n", "test.yaml").walk->use_map);
+}
+
+TEST(ScenarioLoader, RefusesAUseMapThatIsNotABoolean) {
+  EXPECT_EQ(Refusal(kWalk + "  use_map: 2\n"),
+            "test.yaml:38: walk.use_map: wrong type: got 2, allowed true or false");
 }
 
 TEST(ScenarioLoader, RefusesAMissingFile) {
