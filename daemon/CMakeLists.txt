@@ -11,6 +11,7 @@ surefoot_add_library(daemon
   SOURCES
     daemon.cc
     daemon_config.cc
+    foothold_adapter.cc
     lockstep_scheduler.cc
     locomotion.cc
     loop_stats.cc
@@ -24,14 +25,14 @@ surefoot_add_library(daemon
     signals.cc
     stand_up_controller.cc
   DEPS surefoot::daemon_shm surefoot::command_validator surefoot::hal surefoot::config surefoot::model
-       surefoot::wbc surefoot::mpc_walk Threads::Threads
+       surefoot::wbc surefoot::mpc_walk surefoot::terrain Threads::Threads
        PkgConfig::SYSTEMD)
 
 # The DDS bridge thread (idl/ is added before daemon/); and its wiring to the rest of the daemon
 # (the robot snapshot from the rt loop's state), which only surefootd and the tests need.
 surefoot_add_library(dds_bridge
-  SOURCES dds_bridge.cc
-  DEPS surefoot::dds surefoot::command_validator Threads::Threads)
+  SOURCES dds_bridge.cc map_intake.cc
+  DEPS surefoot::dds surefoot::command_validator surefoot::config surefoot::terrain Threads::Threads)
 surefoot_add_library(daemon_dds
   SOURCES bridge_wiring.cc
   DEPS surefoot::daemon surefoot::dds_bridge)
@@ -40,7 +41,7 @@ surefoot_add_library(daemon_dds
 if(TARGET surefoot_sim)
   add_executable(surefootd surefootd_main.cc)
   target_link_libraries(surefootd PRIVATE surefoot::daemon surefoot::daemon_dds surefoot::config
-                                          surefoot::model surefoot::sim)
+                                          surefoot::model surefoot::sim surefoot::sim_daemon)
   if(TARGET surefoot_hal_can)
     target_link_libraries(surefootd PRIVATE surefoot::hal_can)
     target_compile_definitions(surefootd PRIVATE SUREFOOT_HAVE_HAL_CAN=1)

@@ -23,12 +23,10 @@ static_assert(static_cast<int>(RefusalReason::kFaultLatched) == surefoot_REASON_
 static_assert(static_cast<int>(RefusalReason::kUnavailable) == surefoot_REASON_UNAVAILABLE);
 static_assert(static_cast<int>(GoalKind::kTarget) == surefoot_GOAL_TARGET);
 static_assert(static_cast<int>(ProbeOutcome::kNoContact) == surefoot_PROBE_NO_CONTACT);
-static_assert(ElevationMapInput::kMaxCells == surefoot_MAX_MAP_CELLS);
 static_assert(ProbeReportData::kMaxEnvelope == surefoot_MAX_ENVELOPE_POINTS);
 static_assert(ProbeReportData::kMaxAlternatives == surefoot_MAX_ALTERNATIVES);
 static_assert(std::is_trivially_copyable_v<ValidatedCommand>);
 static_assert(std::is_trivially_copyable_v<ProbeReportData>);
-static_assert(std::is_trivially_copyable_v<ElevationMapInput>);
 
 constexpr const char* kLegNames[4] = {"FR", "FL", "RR", "RL"};
 
@@ -86,41 +84,6 @@ std::string Describe(const ValidatedCommand& command) {
     text << " at " << walk.speed << " m/s, yaw rate " << walk.yaw_rate << " rad/s";
   }
   return text.str();
-}
-
-// Why `map` cannot be used, or "" if it can.
-std::string CheckMap(const surefoot_ElevationMap& map) {
-  std::ostringstream text;
-  text << "elevation map #" << map.sequence_number << ": ";
-  if (map.rows < 1 || map.cols < 1 ||
-      static_cast<std::uint64_t>(map.rows) * map.cols > ElevationMapInput::kMaxCells) {
-    text << "rows x cols = " << map.rows << " x " << map.cols << " is out of range: 1 to "
-         << ElevationMapInput::kMaxCells << " cells";
-    return text.str();
-  }
-  if (map.heights._length != map.rows * map.cols) {
-    text << "heights has " << map.heights._length << " values, rows x cols = " << map.rows
-         << " x " << map.cols << " needs " << map.rows * map.cols;
-    return text.str();
-  }
-  if (!(std::isfinite(map.resolution) && map.resolution > 0.0 && map.resolution <= 1.0)) {
-    text << "resolution = " << map.resolution << " m is out of range: (0, 1] m";
-    return text.str();
-  }
-  for (int k = 0; k < 2; ++k) {
-    if (!std::isfinite(map.origin_W[k])) {
-      text << "origin_W[" << k << "] = " << map.origin_W[k] << " is not a finite number";
-      return text.str();
-    }
-  }
-  for (std::uint32_t i = 0; i < map.heights._length; ++i) {
-    if (std::isinf(map.heights._buffer[i])) {
-      text << "heights[" << i << "] = " << map.heights._buffer[i]
-           << " is infinite (finite, or NaN for an unknown cell)";
-      return text.str();
-    }
-  }
-  return "";
 }
 
 }  // namespace
@@ -209,9 +172,8 @@ DdsBridge::DdsBridge(const BridgeConfig& config, BridgeHooks hooks)
     throw std::invalid_argument(
         "DdsBridge: read_snapshot, request_estop and commands are required hooks");
   }
-  if (hooks_.elevation_maps != nullptr) map_scratch_ = std::make_unique<ElevationMapInput>();
   endpoints_ = std::make_unique<Endpoints>(
-      config_, hooks_.elevation_maps != nullptr,
+      config_, hooks_.map_intake != nullptr,
       [this](const dds_liveliness_changed_status_t& status) {
         const std::lock_guard<std::mutex> lock(liveliness_mutex_);
         liveliness_changes_.push_back({static_cast<std::int64_t>(status.last_publication_handle),
@@ -375,25 +337,7 @@ void DdsBridge::HandleMaps() {
   if (!endpoints_->maps) return;
   endpoints_->maps->TakeEach([&](const surefoot_ElevationMap& map, const dds_sample_info_t&) {
     stats_.maps_received.fetch_add(1);
-    const std::string problem = CheckMap(map);
-    if (!problem.empty()) {
-      // At most one line per 100 refusals: a broken mapper must not flood the log.
-      if (config_.log && stats_.maps_refused.load() % 100 == 0) {
-        std::fprintf(stderr, "surefootd: dds: map refused: %s\n", problem.c_str());
-      }
-      stats_.maps_refused.fetch_add(1);
-      return;
-    }
-    ElevationMapInput& out = *map_scratch_;
-    out.count = ++maps_accepted_;
-    out.stamp_ns = map.stamp_ns;
-    out.sequence_number = map.sequence_number;
-    out.resolution = map.resolution;
-    out.origin_W = {map.origin_W[0], map.origin_W[1]};
-    out.rows = static_cast<int>(map.rows);
-    out.cols = static_cast<int>(map.cols);
-    std::copy(map.heights._buffer, map.heights._buffer + map.heights._length, out.heights.begin());
-    hooks_.elevation_maps->Write(out);
+    if (!hooks_.map_intake->Take(map)) stats_.maps_refused.fetch_add(1);
   });
 }
 
@@ -467,6 +411,15 @@ void DdsBridge::Tick() {
   telemetry.last_session = last_session_;
   telemetry.last_sequence = last_sequence_;
   telemetry.applied_command_id = s.applied_command_id;
+  if (hooks_.map_intake != nullptr) {
+    const MapIntakeStats maps = hooks_.map_intake->stats();
+    telemetry.maps.received = maps.received;
+    telemetry.maps.accepted = maps.accepted;
+    telemetry.maps.refused = maps.refused;
+    telemetry.maps.last_accepted_sequence = maps.last_accepted_sequence;
+    telemetry.maps.last_refusal = static_cast<surefoot_MapRefusal>(maps.last_refusal);
+  }
+  if (hooks_.map_source != nullptr) telemetry.maps.published = hooks_.map_source->published();
   if (endpoints_->telemetry.Write(telemetry) == DDS_RETCODE_OK) {
     stats_.telemetry_published.fetch_add(1);
   }

@@ -12,7 +12,8 @@
 ///    EVENT_OPERATOR_LOST;
 ///  - publishes telemetry at a configured rate from the robot's snapshot, events (mode changes,
 ///    faults raised and cleared, return-safe, collapses) and the supervisor's probe reports;
-///  - takes elevation maps, checks them, and hands them on through another TripleBuffer.
+///  - takes elevation maps and gives each to the map intake (daemon/map_intake.h), which checks
+///    it and hands it on through a MapSource; telemetry reports what the intake did.
 /// Nothing from DDS reaches the real-time threads: only these plain values through wait-free
 /// hand-offs (daemon/wait_free.h).
 
@@ -28,6 +29,7 @@
 #include <vector>
 
 #include "daemon/command_validator.h"
+#include "daemon/map_intake.h"
 #include "daemon/wait_free.h"
 
 namespace surefoot::daemon {
@@ -89,22 +91,6 @@ struct ProbeReportData {
   std::array<std::array<double, 3>, kMaxAlternatives> alternatives_W{};  ///< m, in W
 };
 
-/// A checked elevation map as the bridge hands it on: a trivially copyable value (about 256 KiB;
-/// keep it off the stack). Cell (i, j) has its centre at origin_W + (i, j) * resolution in W,
-/// its height (m in W) at heights[i * cols + j], NaN where unknown.
-struct ElevationMapInput {
-  static constexpr int kMaxCells = 65536;
-
-  std::uint64_t count = 0;  ///< maps accepted so far (1 for the first)
-  std::int64_t stamp_ns = 0;
-  std::uint64_t sequence_number = 0;
-  double resolution = 0.0;  ///< m, (0, 1]
-  std::array<double, 2> origin_W{};
-  int rows = 0;
-  int cols = 0;
-  std::array<float, kMaxCells> heights{};
-};
-
 /// How the bridge reaches the rest of the daemon (the daemon wires these; tests wire fakes).
 /// The buffers must outlive the bridge.
 struct BridgeHooks {
@@ -118,8 +104,11 @@ struct BridgeHooks {
   TripleBuffer<ValidatedCommand>* commands = nullptr;
   /// Probe reports; the supervisor writes, the bridge reads. Null: none are published.
   TripleBuffer<ProbeReportData>* probe_reports = nullptr;
-  /// Checked elevation maps; the bridge writes. Null: maps are not subscribed.
-  TripleBuffer<ElevationMapInput>* elevation_maps = nullptr;
+  /// Takes the elevation maps (on the bridge thread). Null: maps are not subscribed.
+  MapIntake* map_intake = nullptr;
+  /// Where the controller's maps come from (DDS or the simulator), for Telemetry.maps.published.
+  /// May be null.
+  const MapSource* map_source = nullptr;
 };
 
 /// The bridge's settings: a value.
@@ -190,7 +179,6 @@ class DdsBridge {
   BridgeHooks hooks_;
   CommandValidator validator_;
   RobotSnapshot snapshot_;
-  std::unique_ptr<ElevationMapInput> map_scratch_;
 
   std::mutex liveliness_mutex_;
   std::vector<LivelinessChange> liveliness_changes_;  // guarded by liveliness_mutex_
@@ -204,7 +192,6 @@ class DdsBridge {
   std::uint64_t last_session_ = 0;
   std::uint64_t last_sequence_ = 0;
   std::uint64_t probe_reports_seen_ = 0;
-  std::uint64_t maps_accepted_ = 0;
   bool have_previous_ = false;
   OperatorMode previous_mode_ = OperatorMode::kDamped;
   std::uint32_t previous_faults_ = 0;

@@ -11,6 +11,12 @@ foreach(test wait_free loop_stats rt_thread safety_supervisor rt_cycle lockstep_
     DEPS surefoot_daemon_testing LABELS daemon)
 endforeach()
 
+# The VFA as SEND calls it (with the terrain tests' synthetic maps).
+surefoot_add_gtest(daemon_foothold_adapter_test SOURCES foothold_adapter_test.cc
+  DEPS surefoot_daemon_testing LABELS daemon)
+target_compile_definitions(daemon_foothold_adapter_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(daemon_foothold_adapter_test PRIVATE -UNDEBUG)
+
 # The state segment, read by a second process.
 add_executable(shm_reader_probe shm_reader_probe.cc)
 target_link_libraries(shm_reader_probe PRIVATE surefoot::daemon)

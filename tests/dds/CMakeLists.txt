@@ -14,6 +14,10 @@ surefoot_add_gtest(dds_qos_test
   SOURCES dds_qos_test.cc
   DEPS surefoot::dds
   LABELS dds)
+surefoot_add_gtest(map_intake_test
+  SOURCES map_intake_test.cc
+  DEPS surefoot::dds_bridge
+  LABELS dds)
 surefoot_add_gtest(dds_bridge_test
   SOURCES dds_bridge_test.cc
   DEPS surefoot::dds_bridge
@@ -63,6 +67,14 @@ if(TARGET surefootd)
        "set_tests_properties(\${surefootd_dds_test_TESTS} PROPERTIES LABELS \"dds;daemon\")\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
                ${CMAKE_CURRENT_BINARY_DIR}/surefootd_dds_test_labels.cmake)
+  # Elevation maps from another participant into a real surefootd; its simulated world's maps.
+  surefoot_add_gtest(surefootd_map_test
+    SOURCES surefootd_map_test.cc
+    DEPS surefoot::dds
+    LABELS dds)
+  target_compile_definitions(surefootd_map_test PRIVATE SUREFOOTD="$<TARGET_FILE:surefootd>"
+                                                      SUREFOOTCTL="$<TARGET_FILE:surefootctl>")
+  add_dependencies(surefootd_map_test surefootd)
   # The same with DDS Security on: the test PKI, the operator, monitor, rogue and no identity.
   surefoot_add_gtest(surefootd_security_test
     SOURCES surefootd_security_test.cc

@@ -7,10 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "tests/dds/dds_test_env.h"
 #include "tests/dds/fake_robot.h"
@@ -303,16 +305,34 @@ TEST_F(BridgeTest, OverwrittenProbeReportsAreCounted) {
   EXPECT_EQ(bridge_->stats().probe_reports_lost, 2u);
 }
 
-surefoot_ElevationMap MapOf(std::vector<float>& heights, std::uint32_t rows, std::uint32_t cols) {
-  surefoot_ElevationMap map{};
-  map.sequence_number = 8;
-  map.resolution = 0.04;
-  map.origin_W[0] = -1.0;
-  map.origin_W[1] = -2.0;
-  map.rows = rows;
-  map.cols = cols;
-  map.heights = {static_cast<std::uint32_t>(heights.size()), static_cast<std::uint32_t>(heights.size()),
-                 heights.data(), false};
+// A map of rows x cols cells in frame "odom", stamped now on the wall clock, with `heights` and
+// the variances 1e-5 m^2 (NaN where the height is).
+struct TestMap {
+  std::vector<float> heights;
+  std::vector<float> variances;
+  surefoot_ElevationMap sample{};
+};
+std::unique_ptr<TestMap> MapOf(std::vector<float> heights, std::uint32_t rows, std::uint32_t cols) {
+  auto map = std::make_unique<TestMap>();
+  map->heights = std::move(heights);
+  for (const float h : map->heights) {
+    map->variances.push_back(std::isnan(h) ? std::numeric_limits<float>::quiet_NaN() : 1e-5f);
+  }
+  surefoot_ElevationMap& m = map->sample;
+  m.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                   std::chrono::system_clock::now().time_since_epoch())
+                   .count();
+  m.sequence_number = 8;
+  std::snprintf(m.frame, sizeof m.frame, "%s", "odom");
+  m.resolution = 0.04;
+  m.origin_W[0] = -1.0;
+  m.origin_W[1] = -2.0;
+  m.rows = rows;
+  m.cols = cols;
+  const auto n = static_cast<std::uint32_t>(map->heights.size());
+  m.heights = {n, n, map->heights.data(), false};
+  const auto nv = static_cast<std::uint32_t>(map->variances.size());
+  m.variances = {nv, nv, map->variances.data(), false};
   return map;
 }
 
@@ -322,29 +342,34 @@ TEST_F(BridgeTest, ElevationMapIsCheckedAndHandedOn) {
   ASSERT_TRUE(op->maps.WaitForReaders(1, seconds(5)));
   std::vector<float> heights(50 * 40, 0.1f);
   heights[3] = std::numeric_limits<float>::quiet_NaN();  // unknown cells are fine
-  ASSERT_EQ(op->maps.Write(MapOf(heights, 50, 40)), DDS_RETCODE_OK);
-  ElevationMapInput map;
-  ASSERT_TRUE(Eventually([&] {
-    map = robot_.TakeMap();
-    return map.count == 1;
-  }));
-  EXPECT_EQ(map.rows, 50);
-  EXPECT_EQ(map.cols, 40);
-  EXPECT_EQ(map.sequence_number, 8u);
-  EXPECT_EQ(map.resolution, 0.04);
-  EXPECT_EQ(map.origin_W[1], -2.0);
-  EXPECT_TRUE(std::isnan(map.heights[3]));
-  EXPECT_EQ(map.heights[1999], 0.1f);
+  ASSERT_EQ(op->maps.Write(MapOf(heights, 50, 40)->sample), DDS_RETCODE_OK);
+  const terrain::ElevationMap* map = nullptr;
+  ASSERT_TRUE(Eventually([&] { return (map = robot_.TakeMap()) != nullptr; }));
+  EXPECT_EQ(map->rows, 50);
+  EXPECT_EQ(map->cols, 40);
+  EXPECT_EQ(map->sequence, 8u);
+  EXPECT_EQ(map->frame_name(), "odom");
+  EXPECT_EQ(map->resolution, 0.04);
+  EXPECT_EQ(map->origin_y, -2.0);
+  EXPECT_TRUE(std::isnan(map->heights[3]));
+  EXPECT_TRUE(std::isnan(map->variances[3]));
+  EXPECT_EQ(map->heights[1999], 0.1f);
+  EXPECT_EQ(map->variances[1999], 1e-5f);
+  // Stamped on the controller's clock (here steady_clock), a moment ago.
+  const double age = terrain::MapAgeSeconds(*map, std::chrono::steady_clock::now().time_since_epoch());
+  EXPECT_GE(age, 0.0);
+  EXPECT_LT(age, 5.0);
+  EXPECT_EQ(robot_.map_intake().stats().accepted, 1u);
 }
 
 TEST_F(BridgeTest, ElevationMapWithWrongSizeIsRefused) {
   StartBridge();
   auto op = Connect();
   ASSERT_TRUE(op->maps.WaitForReaders(1, seconds(5)));
-  std::vector<float> heights(100, 0.0f);
-  ASSERT_EQ(op->maps.Write(MapOf(heights, 20, 20)), DDS_RETCODE_OK);
+  ASSERT_EQ(op->maps.Write(MapOf(std::vector<float>(100, 0.0f), 20, 20)->sample), DDS_RETCODE_OK);
   ASSERT_TRUE(Eventually([&] { return bridge_->stats().maps_refused == 1; }));
-  EXPECT_EQ(robot_.TakeMap().count, 0u);
+  EXPECT_EQ(robot_.TakeMap(), nullptr);
+  EXPECT_EQ(robot_.map_intake().stats().last_refusal, MapRefusal::kBadSize);
 }
 
 TEST_F(BridgeTest, ElevationMapWithInfiniteHeightIsRefused) {
@@ -353,9 +378,10 @@ TEST_F(BridgeTest, ElevationMapWithInfiniteHeightIsRefused) {
   ASSERT_TRUE(op->maps.WaitForReaders(1, seconds(5)));
   std::vector<float> heights(16, 0.0f);
   heights[5] = std::numeric_limits<float>::infinity();
-  ASSERT_EQ(op->maps.Write(MapOf(heights, 4, 4)), DDS_RETCODE_OK);
+  ASSERT_EQ(op->maps.Write(MapOf(heights, 4, 4)->sample), DDS_RETCODE_OK);
   ASSERT_TRUE(Eventually([&] { return bridge_->stats().maps_refused == 1; }));
-  EXPECT_EQ(robot_.TakeMap().count, 0u);
+  EXPECT_EQ(robot_.TakeMap(), nullptr);
+  EXPECT_EQ(robot_.map_intake().stats().last_refusal, MapRefusal::kBadHeight);
 }
 
 TEST_F(BridgeTest, WalkingOperatorFrozenForItsLeaseIsStopped) {

@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "daemon/dds_bridge.h"
+#include "daemon/map_intake.h"
+#include "daemon/map_source.h"
 #include "daemon/wait_free.h"
 
 namespace surefoot::daemon::testing {
@@ -41,7 +43,8 @@ class FakeRobot {
     };
     hooks.commands = &commands_;
     hooks.probe_reports = &probe_reports_;
-    hooks.elevation_maps = maps_.get();
+    hooks.map_intake = &map_intake_;
+    hooks.map_source = maps_.get();
     return hooks;
   }
 
@@ -67,11 +70,10 @@ class FakeRobot {
   int estops() const { return estops_.load(); }
   // The supervisor's side of the probe-report hand-off.
   void Report(const ProbeReportData& report) { probe_reports_.Write(report); }
-  // The terrain side of the map hand-off: the latest map taken (count 0: none yet).
-  ElevationMapInput TakeMap() {
-    maps_->Fetch();
-    return maps_->latest();
-  }
+  // The terrain side of the map hand-off: the latest map taken (nullptr: none yet). One
+  // reader thread only (the test's).
+  const terrain::ElevationMap* TakeMap() { return maps_->Latest(); }
+  const MapIntake& map_intake() const { return map_intake_; }
 
  private:
   void Latch() {
@@ -157,8 +159,11 @@ class FakeRobot {
   std::atomic<int> estops_{0};
   TripleBuffer<ValidatedCommand> commands_;
   TripleBuffer<ProbeReportData> probe_reports_;
-  std::unique_ptr<TripleBuffer<ElevationMapInput>> maps_ =
-      std::make_unique<TripleBuffer<ElevationMapInput>>();
+  std::unique_ptr<MapSource> maps_ = std::make_unique<MapSource>();
+  // The default limits (frame "odom", at most 0.5 s old); the controller's clock is steady_clock.
+  MapIntake map_intake_{config::TerrainMapConfig{}, *maps_, [] {
+                          return std::chrono::steady_clock::now().time_since_epoch();
+                        }, /*log=*/false};
   std::atomic<bool> running_{true};
   std::thread thread_;  // last: starts once the rest exists
 };
