@@ -34,7 +34,8 @@ double ParseDouble(std::string_view flag, std::string_view text) {
 std::string Usage() {
   return "usage: surefootd [--hal sim|can] [--config DIR] [--scenario FILE] [--rt-priority N]\n"
          "                 [--rt-cpu N] [--mpc-priority N] [--mpc-cpu N] [--state-segment NAME]\n"
-         "                 [--robot NAME] [--telemetry-rate HZ] [--sit-down-s S] [--stand]\n"
+         "                 [--robot NAME] [--telemetry-rate HZ] [--map-source sim|dds|none]\n"
+         "                 [--sit-down-s S] [--stand]\n"
          "                 [--no-balance] [--no-lock-memory]\n"
          "                 [--help]\n"
          "  --hal sim|can          robot interface: the ODE world in process, paced by the wall\n"
@@ -52,6 +53,9 @@ std::string Usage() {
          "  --robot NAME           the robot's name, its DDS partition (default $SUREFOOT_ROBOT,\n"
          "                         else aliengo)\n"
          "  --telemetry-rate HZ    DDS telemetry samples per second, (0, 1000] (50)\n"
+         "  --map-source SRC       the elevation maps of map-aided walks: sim (the simulated\n"
+         "                         world's ray caster; default with --hal sim), dds (topic\n"
+         "                         surefoot_elevation_map; default with --hal can) or none\n"
          "  --sit-down-s S         duration of the controlled sit-down, s, > 0 (2)\n"
          "  --stand                stand up at once after start (default: damp until an\n"
          "                         operator commands `surefootctl stand`)\n"
@@ -97,6 +101,7 @@ Options ParseOptions(int argc, const char* const* argv) {
                              flag == "--rt-cpu" || flag == "--mpc-priority" ||
                              flag == "--mpc-cpu" || flag == "--state-segment" ||
                              flag == "--robot" || flag == "--telemetry-rate" ||
+                             flag == "--map-source" ||
                              flag == "--sit-down-s";
     if (!takes_value) throw std::invalid_argument("unknown option \"" + std::string(flag) + "\"");
     if (i + 1 >= argc) throw std::invalid_argument(std::string(flag) + " needs a value");
@@ -122,6 +127,12 @@ Options ParseOptions(int argc, const char* const* argv) {
       options.robot = value;
     } else if (flag == "--telemetry-rate") {
       options.telemetry_rate_hz = ParseDouble(flag, value);
+    } else if (flag == "--map-source") {
+      if (value != "sim" && value != "dds" && value != "none") {
+        throw std::invalid_argument("--map-source takes sim, dds or none, not \"" +
+                                    std::string(value) + "\"");
+      }
+      options.map_source = value;
     } else if (flag == "--sit-down-s") {
       const double seconds = ParseDouble(flag, value);
       if (!(seconds > 0.0 && seconds <= 600.0)) {
@@ -132,6 +143,10 @@ Options ParseOptions(int argc, const char* const* argv) {
     } else {
       options.daemon.state_segment = value;
     }
+  }
+  if (options.map_source.empty()) options.map_source = options.hal == "sim" ? "sim" : "dds";
+  if (options.map_source == "sim" && options.hal != "sim") {
+    throw std::invalid_argument("--map-source sim needs --hal sim (the simulated world)");
   }
   ValidateDaemonConfig(options.daemon);
   return options;

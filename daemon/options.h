@@ -19,6 +19,10 @@ struct Options {
   /// (checked when the bridge starts: dds::ValidateRobotName).
   std::string robot = "aliengo";
   double telemetry_rate_hz = 50.0;  ///< --telemetry-rate; (0, 1000] (checked by the bridge)
+  /// --map-source: where the controller's elevation maps come from: "sim" (the in-process
+  /// world's ray caster, --hal sim only), "dds" (topic surefoot_elevation_map, checked by
+  /// daemon/map_intake.h) or "none". Default: sim with --hal sim, dds with --hal can.
+  std::string map_source;
   /// stand_on_start is false: the robot stands when an operator commands it (--stand: at once).
   DaemonConfig daemon;
   bool help = false;

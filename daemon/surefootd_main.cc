@@ -18,6 +18,8 @@
 #include "daemon/bridge_wiring.h"
 #include "daemon/daemon.h"
 #include "daemon/dds_bridge.h"
+#include "daemon/map_intake.h"
+#include "daemon/map_source.h"
 #include "daemon/options.h"
 #include "daemon/signals.h"
 #include "hal/hardware.h"
@@ -26,6 +28,7 @@
 #include "sim/paced_sim_hardware.h"
 #include "sim/scenario.h"
 #include "sim/sim_config.h"
+#include "sim/sim_map_feed.h"
 #include "sim/simulation.h"
 #if SUREFOOT_HAVE_HAL_CAN
 #include "hal/can/can_hardware.h"
@@ -107,6 +110,34 @@ int Main(int argc, char** argv) {
       CalcStandingGravityTorques(model, options.daemon.sit_pose, gravity)};
   TripleBuffer<ValidatedCommand> commands;
   Daemon daemon(*hardware, robot, controller, options.daemon, feed_forward, &commands);
+  // The elevation maps of map-aided walks (--map-source): written by the simulated world's ray
+  // caster on the rt thread, or by the DDS map intake on the bridge's thread; read by the
+  // probing state machine's SEND step (the VFA).
+  const auto maps = std::make_unique<MapSource>();
+  std::unique_ptr<sim::SimMapFeed> sim_maps;
+  std::unique_ptr<MapIntake> map_intake;
+  if (options.map_source == "sim") {
+    // Registered with the rt loop's own estimate, read on the rt thread (which steps the world).
+    sim_maps = std::make_unique<sim::SimMapFeed>(
+        sim->simulation, sim->scenario.elevation_map, sim::ElevationMapSeed(sim->scenario.default_seed),
+        controller.terrain.map.frame, *maps, [&daemon](Eigen::Isometry3d* X_WB) {
+          DaemonState state;
+          daemon.scheduler().ReadState(&state);
+          if (!state.estimate.valid) return false;
+          const auto& p = state.estimate.p_WB;
+          const auto& q = state.estimate.quaternion_WB;
+          X_WB->translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+          X_WB->linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+          return true;
+        });
+  } else if (options.map_source == "dds") {
+    // Stamped on the controller's clock: the rt loop's latest cycle time.
+    map_intake = std::make_unique<MapIntake>(controller.terrain.map, *maps, [&daemon] {
+      DaemonState state;
+      daemon.scheduler().ReadState(&state);
+      return state.time;
+    });
+  }
   BridgeConfig bridge_config;
   bridge_config.robot = options.robot;
   bridge_config.telemetry_rate_hz = options.telemetry_rate_hz;
@@ -117,15 +148,29 @@ int Main(int argc, char** argv) {
       controller.gait.target_distance_m / controller.gait.stride_duration_s * (1.0 + 1e-9);
   bridge_config.limits.max_yaw_rate = 0.0;
   // Before the hardware is activated: a DDS or security misconfiguration stops us here.
-  const std::unique_ptr<DdsBridge> bridge =
-      MakeBridge(bridge_config, DaemonBridgeHooks(daemon, &commands));
+  BridgeHooks hooks = DaemonBridgeHooks(daemon, &commands);
+  hooks.map_intake = map_intake.get();
+  hooks.map_source = maps.get();
+  const std::unique_ptr<DdsBridge> bridge = MakeBridge(bridge_config, std::move(hooks));
   daemon.Start();
   bridge->Start();
-  std::fprintf(stderr, "surefootd: running with --hal %s, config %s%s%s; robot '%s' on DDS\n",
+  std::fprintf(stderr,
+               "surefootd: running with --hal %s, config %s%s%s; robot '%s' on DDS; elevation "
+               "maps from %s\n",
                options.hal.c_str(), options.config_dir.c_str(), sim ? ", scenario " : "",
-               sim ? options.scenario.c_str() : "", options.robot.c_str());
+               sim ? options.scenario.c_str() : "", options.robot.c_str(),
+               options.map_source == "sim"   ? "the simulated world's ray caster"
+               : options.map_source == "dds" ? "DDS (surefoot_elevation_map)"
+                                             : "nowhere (--map-source none)");
   const int code = daemon.RunUntilSignal(signals);
   bridge->Stop();
+  if (map_intake) {
+    const MapIntakeStats m = map_intake->stats();
+    std::fprintf(stderr, "surefootd: elevation maps over DDS: received %llu, accepted %llu, refused %llu\n",
+                 static_cast<unsigned long long>(m.received),
+                 static_cast<unsigned long long>(m.accepted),
+                 static_cast<unsigned long long>(m.refused));
+  }
 #if SUREFOOT_HAVE_HAL_CAN
   // The threads have stopped: the counters are safe to read here.
   for (std::size_t b = 0; can_hardware != nullptr && b < robot.buses.size(); ++b) {

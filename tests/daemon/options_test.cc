@@ -78,6 +78,16 @@ TEST(OptionsTest, NonNumericTelemetryRateIsRefused) {
   EXPECT_EQ(Refusal({"--telemetry-rate", "fast"}), "--telemetry-rate takes a number, not \"fast\"");
 }
 
+TEST(OptionsTest, MapSourceDefaultsToTheHalsOwnAndIsChecked) {
+  EXPECT_EQ(Parse({}).map_source, "sim");
+  EXPECT_EQ(Parse({"--hal", "can"}).map_source, "dds");
+  EXPECT_EQ(Parse({"--map-source", "dds"}).map_source, "dds");
+  EXPECT_EQ(Parse({"--map-source", "none"}).map_source, "none");
+  EXPECT_EQ(Refusal({"--map-source", "lidar"}), "--map-source takes sim, dds or none, not \"lidar\"");
+  EXPECT_EQ(Refusal({"--hal", "can", "--map-source", "sim"}),
+            "--map-source sim needs --hal sim (the simulated world)");
+}
+
 TEST(OptionsTest, UnknownHalIsRefused) {
   EXPECT_EQ(Refusal({"--hal", "ethercat"}), "--hal takes sim or can, not \"ethercat\"");
 }
