@@ -67,6 +67,7 @@ Commands (each gets surefootd's reply: accepted, or refused and why):
       --speed V      m/s, default 0.025
       --yaw-rate W   rad/s, default 0
       --no-probe     do not probe footholds (the MPC-only baseline)
+      --map          choose footholds on the elevation map (the VFA; the default)
       --blind        do not use the elevation map
   stop           finish the stride and stand
   return-safe    walk back over the remembered safe footholds
@@ -113,6 +114,7 @@ Options ParseArguments(int argc, const char* const* argv) {
     options.robot = robot;
   }
   bool have_dir = false;
+  bool have_map = false, have_blind = false;
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];
     auto value = [&]() -> std::string_view {
@@ -143,8 +145,12 @@ Options ParseArguments(int argc, const char* const* argv) {
       options.yaw_rate = ParseNumber(arg, value());
     } else if (arg == "--no-probe") {
       options.probe = false;
+    } else if (arg == "--map") {
+      options.use_map = true;
+      have_map = true;
     } else if (arg == "--blind") {
       options.use_map = false;
+      have_blind = true;
     } else if (arg == "--rate") {
       options.rate_hz = ParsePositive(arg, value(), 1000.0);
       options.rate_given = true;
@@ -164,6 +170,7 @@ Options ParseArguments(int argc, const char* const* argv) {
   if (options.help) return options;
   if (options.command.empty()) throw UsageError("no command given");
   if (have_dir && options.has_target) throw UsageError("--dir and --target exclude each other");
+  if (have_map && have_blind) throw UsageError("--map and --blind exclude each other");
   if (options.command == "top" && !options.rate_given) options.rate_hz = 5.0;
   return options;
 }

@@ -38,7 +38,7 @@ struct Options {
   int domain = -1;                ///< --domain, -1: the configured default
   // walk
   bool probe = true;              ///< --no-probe clears it
-  bool use_map = true;            ///< --blind clears it
+  bool use_map = true;            ///< --blind clears it (--map: the default, said aloud)
   bool has_target = false;        ///< --target given
   std::array<double, 2> direction{1.0, 0.0};  ///< --dir X,Y (in B)
   std::array<double, 2> target{0.0, 0.0};     ///< --target X,Y (m in W)

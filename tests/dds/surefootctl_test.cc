@@ -69,6 +69,12 @@ TEST(SurefootctlTest, MalformedNumberIsAUsageError) {
   EXPECT_TRUE(Contains(result.err, "--dir 1;0: expected X,Y")) << result.err;
 }
 
+TEST(SurefootctlTest, MapAndBlindTogetherAreAUsageError) {
+  const ChildResult result = RunProgram({kSurefootctl, "walk", "--map", "--blind"});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_TRUE(Contains(result.err, "--map and --blind exclude each other")) << result.err;
+}
+
 TEST(SurefootctlTest, BadRobotNameIsAUsageError) {
   const ChildResult result = RunProgram({kSurefootctl, "--robot", "ali/engo", "stand"});
   EXPECT_EQ(result.exit_code, 2);
@@ -283,7 +289,8 @@ TEST_F(SurefootctlBridgeTest, FrozenWalkerIsStoppedAndThenEndsWithCodeFive) {
 
 TEST_F(SurefootctlBridgeTest, WalkStoppedByAnotherOperatorEndsWithCodeFive) {
   Stand();
-  auto walk = StartWalk({});
+  auto walk = StartWalk({"--map"});
+  EXPECT_TRUE(robot_.last_received().walk.use_map);
   EXPECT_EQ(Ctl({"stop"}).exit_code, 0);
   const ChildResult result = walk->Wait(seconds(10));
   EXPECT_EQ(result.exit_code, 5) << result.out << result.err;
