@@ -1,5 +1,6 @@
 // surefoot-sim: headless scenario runs with the daemon's controller or the WBC in lock-step
-// (sim/scenario_runner.h), and the motor-bus emulator (sim/can_emulator.h) for surefootd --hal can.
+// (sim/scenario_runner.h), one look at the foothold adaptation on a scenario (`vfa`,
+// sim/vfa_command.h), and the motor-bus emulator (sim/can_emulator.h) for surefootd --hal can.
 // SIGINT (Ctrl-C) and SIGTERM end either cleanly: a run stops at the next control cycle and writes
 // what was recorded; the emulator prints its counters and exits 0. SIGUSR1 toggles the emulator's
 // --silent-bus.
@@ -16,6 +17,7 @@
 #include "sim/daemon_controller.h"
 #include "sim/scenario.h"
 #include "sim/scenario_runner.h"
+#include "sim/vfa_command.h"
 #include "wbc/wbc_controller.h"
 #if SUREFOOT_HAVE_SIM_CAN
 #include "sim/can_emulator.h"
@@ -103,6 +105,10 @@ int main(int argc, char** argv) {
     std::cerr << "surefoot-sim: emulate is not part of this build (no hal/can)\n";
     return 2;
 #endif
+  }
+  if (!args.empty() && args[0] == "vfa") {
+    return surefoot::sim::RunVfaCommand(std::vector<std::string>(args.begin() + 1, args.end()),
+                                        std::cout, std::cerr);
   }
   return surefoot::sim::RunCommandLine(args, MakeController, std::cout, std::cerr, &g_stop);
 }
