@@ -62,3 +62,10 @@ endif()
 if(TARGET surefoot_sim_can)
   surefoot_add_benchmark(bench_emulator SOURCES bench_emulator.cc DEPS surefoot::sim_can)
 endif()
+
+# terrain: the VFA for the four touch-downs of a stride and for one, the simulated map's ray cast
+# (whole, and the slice surefootd --hal sim casts per physics step) and its registration, on the
+# missing-planks field (median, p99).
+if(TARGET surefoot_sim_daemon)
+  surefoot_add_benchmark(bench_terrain SOURCES bench_terrain.cc DEPS surefoot::sim_daemon)
+endif()
