@@ -8,8 +8,12 @@
 //  - BM_ElevationMapSweepSlice: the slice of it that surefootd --hal sim casts per physics step
 //    on its rt thread (sim/sim_map_feed.h);
 //  - BM_ToControllerMap: registering the map into the controller's frame.
-// Each records every call's wall time and reports the median and p99 (counters, microseconds).
-//   build/release/bench/bench_terrain --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+// Each records every call's wall time and thread CPU time and reports their median and p99
+// (counters in microseconds; on a loaded machine the CPU figures are the code's own cost).
+//   build/release/bench/bench_terrain --benchmark_repetitions=3
+//   --benchmark_report_aggregates_only=true
+
+#include <time.h>
 
 #include <algorithm>
 #include <array>
@@ -32,15 +36,35 @@
 namespace surefoot {
 namespace {
 
+double ThreadCpuUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e6 * static_cast<double>(ts.tv_sec) + 1e-3 * static_cast<double>(ts.tv_nsec);
+}
+
 double Quantile(std::vector<double> samples, double q) {
   std::sort(samples.begin(), samples.end());
   const auto i = static_cast<std::size_t>(q * static_cast<double>(samples.size()));
   return samples[std::min(samples.size() - 1, i)];
 }
 
-void Report(benchmark::State& state, const std::vector<double>& us) {
-  state.counters["median_us"] = Quantile(us, 0.5);
-  state.counters["p99_us"] = Quantile(us, 0.99);
+// Times one call of `fn`, wall and thread CPU, into the two lists.
+template <typename Fn>
+void Time(Fn&& fn, std::vector<double>* wall_us, std::vector<double>* cpu_us) {
+  const double cpu_begin = ThreadCpuUs();
+  const auto begin = std::chrono::steady_clock::now();
+  fn();
+  const auto end = std::chrono::steady_clock::now();
+  cpu_us->push_back(ThreadCpuUs() - cpu_begin);
+  wall_us->push_back(std::chrono::duration<double, std::micro>(end - begin).count());
+}
+
+void Report(benchmark::State& state, const std::vector<double>& wall_us,
+            const std::vector<double>& cpu_us) {
+  state.counters["median_us"] = Quantile(wall_us, 0.5);
+  state.counters["p99_us"] = Quantile(wall_us, 0.99);
+  state.counters["cpu_median_us"] = Quantile(cpu_us, 0.5);
+  state.counters["cpu_p99_us"] = Quantile(cpu_us, 0.99);
 }
 
 // The field, the robot standing on it, its map and the four queries: built once.
@@ -89,16 +113,16 @@ Field& TheField() {
 void BM_VfaFourFootholds(benchmark::State& state) {
   Field& f = TheField();
   auto out = std::make_unique<std::array<terrain::FootholdAdaptation, 4>>();
-  std::vector<double> us;
-  us.reserve(100000);
+  std::vector<double> wall, cpu;
   for (auto _ : state) {
-    const auto begin = std::chrono::steady_clock::now();
-    terrain::AdaptAll(f.map.get(), f.settings, f.queries, std::chrono::nanoseconds(0), *out);
-    const auto end = std::chrono::steady_clock::now();
+    Time(
+        [&] {
+          terrain::AdaptAll(f.map.get(), f.settings, f.queries, std::chrono::nanoseconds(0), *out);
+        },
+        &wall, &cpu);
     benchmark::DoNotOptimize(out->data());
-    us.push_back(std::chrono::duration<double, std::micro>(end - begin).count());
   }
-  Report(state, us);
+  Report(state, wall, cpu);
   int adapted = 0, safe = 0;
   for (const auto& a : *out) {
     adapted += a.status == terrain::AdaptStatus::kAdapted ? 1 : 0;
@@ -112,16 +136,17 @@ BENCHMARK(BM_VfaFourFootholds)->Unit(benchmark::kMicrosecond);
 void BM_VfaOneFoothold(benchmark::State& state) {
   Field& f = TheField();
   auto out = std::make_unique<terrain::FootholdAdaptation>();
-  std::vector<double> us;
-  us.reserve(400000);
+  std::vector<double> wall, cpu;
   for (auto _ : state) {
-    const auto begin = std::chrono::steady_clock::now();
-    terrain::Adapt(f.map.get(), f.settings, f.queries[1], std::chrono::nanoseconds(0), out.get());
-    const auto end = std::chrono::steady_clock::now();
+    Time(
+        [&] {
+          terrain::Adapt(f.map.get(), f.settings, f.queries[1], std::chrono::nanoseconds(0),
+                         out.get());
+        },
+        &wall, &cpu);
     benchmark::DoNotOptimize(out.get());
-    us.push_back(std::chrono::duration<double, std::micro>(end - begin).count());
   }
-  Report(state, us);
+  Report(state, wall, cpu);
   state.counters["safe_cells"] = out->safe_cells;
   state.counters["moved_mm"] = 1e3 * (out->p_W - out->p_ref_W).head<2>().norm();
 }
@@ -130,16 +155,15 @@ BENCHMARK(BM_VfaOneFoothold)->Unit(benchmark::kMicrosecond);
 void BM_ElevationMapRayCast(benchmark::State& state) {
   Field& f = TheField();
   const Eigen::Isometry3d X_WB = f.simulation.robot().truth().X_WB;
-  std::vector<double> us;
-  std::chrono::nanoseconds t(0);
+  std::vector<double> wall, cpu;
+  static std::chrono::nanoseconds t(0);  // on across repetitions: every call is due
+  bool cast = true;
   for (auto _ : state) {
-    t += std::chrono::milliseconds(100);  // one period: always due
-    const auto begin = std::chrono::steady_clock::now();
-    f.mapper.Update(t, X_WB);
-    const auto end = std::chrono::steady_clock::now();
-    us.push_back(std::chrono::duration<double, std::micro>(end - begin).count());
+    t += std::chrono::milliseconds(100);
+    Time([&] { cast = f.mapper.Update(t, X_WB) && cast; }, &wall, &cpu);
   }
-  Report(state, us);
+  Report(state, wall, cpu);
+  if (!cast) state.SkipWithError("an update was not due");
 }
 BENCHMARK(BM_ElevationMapRayCast)->Unit(benchmark::kMillisecond);
 
@@ -149,19 +173,16 @@ void BM_ElevationMapSweepSlice(benchmark::State& state) {
   // As SimMapFeed slices it: a sweep over 80 % of the 100 physics steps of a 10 Hz period.
   const int rows = f.mapper.map().rows;
   const int rows_per_step = static_cast<int>(std::ceil(rows / 80.0));
-  std::vector<double> us;
-  std::chrono::nanoseconds t(0);
+  std::vector<double> wall, cpu;
+  static std::chrono::nanoseconds t(std::chrono::seconds(1000));  // after the ray-cast bench's
   for (auto _ : state) {
     if (!f.mapper.sweeping()) {
       t += std::chrono::milliseconds(100);
-      f.mapper.StartSweep(t, X_WB);
+      if (!f.mapper.StartSweep(t, X_WB)) state.SkipWithError("a sweep was not due");
     }
-    const auto begin = std::chrono::steady_clock::now();
-    f.mapper.ContinueSweep(rows_per_step);
-    const auto end = std::chrono::steady_clock::now();
-    us.push_back(std::chrono::duration<double, std::micro>(end - begin).count());
+    Time([&] { f.mapper.ContinueSweep(rows_per_step); }, &wall, &cpu);
   }
-  Report(state, us);
+  Report(state, wall, cpu);
   state.counters["rows_per_step"] = rows_per_step;
 }
 BENCHMARK(BM_ElevationMapSweepSlice)->Unit(benchmark::kMicrosecond);
@@ -170,15 +191,13 @@ void BM_ToControllerMap(benchmark::State& state) {
   Field& f = TheField();
   const Eigen::Isometry3d X_WB = f.simulation.robot().truth().X_WB;
   auto map = std::make_unique<terrain::ElevationMap>();
-  std::vector<double> us;
+  std::vector<double> wall, cpu;
   for (auto _ : state) {
-    const auto begin = std::chrono::steady_clock::now();
-    sim::ToControllerMap(f.mapper.map(), X_WB, X_WB, 0.003, "odom", 1, map.get());
-    const auto end = std::chrono::steady_clock::now();
+    Time([&] { sim::ToControllerMap(f.mapper.map(), X_WB, X_WB, 0.003, "odom", 1, map.get()); },
+         &wall, &cpu);
     benchmark::DoNotOptimize(map.get());
-    us.push_back(std::chrono::duration<double, std::micro>(end - begin).count());
   }
-  Report(state, us);
+  Report(state, wall, cpu);
 }
 BENCHMARK(BM_ToControllerMap)->Unit(benchmark::kMicrosecond);
 

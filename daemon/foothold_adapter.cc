@@ -74,9 +74,9 @@ terrain::AdaptStatus FootholdAdapter::Adapt(std::span<const terrain::FootholdQue
         line << "no elevation map: the safe regions are the whole plane";
         break;
       case terrain::AdaptStatus::kMapTooOld:
-        line << "the latest elevation map is " << (map != nullptr ? terrain::MapAgeSeconds(*map, now) : 0.0)
-             << " s old (at most " << settings_.max_map_age_s
-             << " s): the safe regions are the whole plane";
+        line << "the latest elevation map is "
+             << (map != nullptr ? terrain::MapAgeSeconds(*map, now) : 0.0) << " s old (at most "
+             << settings_.max_map_age_s << " s): the safe regions are the whole plane";
         break;
       default:
         line << "a reference foothold not adapted (" << terrain::ToString(overall)

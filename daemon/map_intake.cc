@@ -112,8 +112,8 @@ MapVerdict CheckMapMessage(const MapMessage& map, const config::TerrainMapConfig
     return Refuse(MapRefusal::kFuture, map, text);
   }
   if (last_stamp_ns && map.stamp_ns <= *last_stamp_ns) {
-    text << "stamp_ns = " << map.stamp_ns << " is not after the last map taken (stamp_ns = "
-         << *last_stamp_ns << ")";
+    text << "stamp_ns = " << map.stamp_ns
+         << " is not after the last map taken (stamp_ns = " << *last_stamp_ns << ")";
     return Refuse(MapRefusal::kOutOfOrder, map, text);
   }
   return {};

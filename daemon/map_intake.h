@@ -52,7 +52,7 @@ std::string_view ToString(MapRefusal reason);
 
 /// One map message as plain C++ (what CheckMapMessage reads; the DDS sample's fields).
 struct MapMessage {
-  std::int64_t stamp_ns = 0;         ///< sender's wall clock (CLOCK_REALTIME), ns
+  std::int64_t stamp_ns = 0;  ///< sender's wall clock (CLOCK_REALTIME), ns
   std::uint64_t sequence_number = 0;
   std::string_view frame;
   double resolution = 0.0;

@@ -119,15 +119,17 @@ int Main(int argc, char** argv) {
   if (options.map_source == "sim") {
     // Registered with the rt loop's own estimate, read on the rt thread (which steps the world).
     sim_maps = std::make_unique<sim::SimMapFeed>(
-        sim->simulation, sim->scenario.elevation_map, sim::ElevationMapSeed(sim->scenario.default_seed),
-        controller.terrain.map.frame, *maps, [&daemon](Eigen::Isometry3d* X_WB) {
+        sim->simulation, sim->scenario.elevation_map,
+        sim::ElevationMapSeed(sim->scenario.default_seed), controller.terrain.map.frame, *maps,
+        [&daemon](Eigen::Isometry3d* X_WB) {
           DaemonState state;
           daemon.scheduler().ReadState(&state);
           if (!state.estimate.valid) return false;
           const auto& p = state.estimate.p_WB;
           const auto& q = state.estimate.quaternion_WB;
           X_WB->translation() = Eigen::Vector3d(p[0], p[1], p[2]);
-          X_WB->linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+          X_WB->linear() =
+              Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
           return true;
         });
   } else if (options.map_source == "dds") {
@@ -166,7 +168,8 @@ int Main(int argc, char** argv) {
   bridge->Stop();
   if (map_intake) {
     const MapIntakeStats m = map_intake->stats();
-    std::fprintf(stderr, "surefootd: elevation maps over DDS: received %llu, accepted %llu, refused %llu\n",
+    std::fprintf(stderr,
+                 "surefootd: elevation maps over DDS: received %llu, accepted %llu, refused %llu\n",
                  static_cast<unsigned long long>(m.received),
                  static_cast<unsigned long long>(m.accepted),
                  static_cast<unsigned long long>(m.refused));

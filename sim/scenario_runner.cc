@@ -380,10 +380,12 @@ RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_
   if (run_scenario.walk && options.use_map) run_scenario.walk->use_map = *options.use_map;
   const bool use_map = run_scenario.walk && run_scenario.walk->use_map;
   std::optional<ElevationMapper> mapper;
-  if (use_map) mapper.emplace(sim.terrain(), scenario.elevation_map, ElevationMapSeed(metrics.seed));
-  const std::unique_ptr<Controller> made =
-      make_controller(ControllerContext{model, robot_config, controller_config,
-                                        config.world.gravity_mps2, options.controller, run_scenario});
+  if (use_map) {
+    mapper.emplace(sim.terrain(), scenario.elevation_map, ElevationMapSeed(metrics.seed));
+  }
+  const std::unique_ptr<Controller> made = make_controller(
+      ControllerContext{model, robot_config, controller_config, config.world.gravity_mps2,
+                        options.controller, run_scenario});
   Controller& controller = *made;
 
   // Lock-step: a whole number of physics steps per control cycle.

@@ -38,8 +38,7 @@ std::array<double, 2> ParsePair(const std::string& flag, const std::string& text
     return result.ec == std::errc() && result.ptr == part.data() + part.size() && !part.empty() &&
            std::isfinite(*value);
   };
-  if (comma == std::string::npos ||
-      !parse(std::string_view(text).substr(0, comma), &out[0]) ||
+  if (comma == std::string::npos || !parse(std::string_view(text).substr(0, comma), &out[0]) ||
       !parse(std::string_view(text).substr(comma + 1), &out[1])) {
     throw UsageError(flag + " " + text + ": expected X,Y (two finite numbers, m)");
   }
@@ -119,7 +118,8 @@ void WriteVfaJson(const std::string& scenario, std::uint64_t seed, const terrain
     const terrain::FootholdQuery& q = looks[k].query;
     const terrain::FootholdAdaptation& a = looks[k].adaptation;
     out << (k == 0 ? "\n" : ",\n") << "    {\"leg\": \"" << kLegNames[q.leg] << "\", \"status\": \""
-        << terrain::ToString(a.status) << "\", \"map_age_s\": " << a.map_age_s << ",\n     \"p_ref_W\": ";
+        << terrain::ToString(a.status) << "\", \"map_age_s\": " << a.map_age_s
+        << ",\n     \"p_ref_W\": ";
     Vector(out, q.p_ref_W);
     out << ", \"p_liftoff_W\": ";
     Vector(out, q.p_liftoff_W);
@@ -230,7 +230,8 @@ int RunVfaCommand(const std::vector<std::string>& args, std::ostream& out, std::
           << a.p_W.x() << ", " << a.p_W.y() << ", " << a.p_W.z() << ") m, " << a.safe_cells
           << " of " << a.window * a.window << " cells safe\n";
     }
-    if (!options.out.parent_path().empty()) std::filesystem::create_directories(options.out.parent_path());
+    if (!options.out.parent_path().empty())
+      std::filesystem::create_directories(options.out.parent_path());
     std::ofstream file(options.out);
     // The map the VFA used (maps->Latest() is the adapter's to read; this copy is the same map).
     auto map = std::make_unique<terrain::ElevationMap>();

@@ -29,8 +29,8 @@ namespace surefoot::sim {
 /// What `surefoot-sim vfa` was asked: a value.
 struct VfaOptions {
   std::filesystem::path scenario;
-  std::array<double, 2> at{0.0, 0.0};       ///< base position (x, y), m in W
-  std::optional<std::uint64_t> seed;        ///< the scenario's default if empty
+  std::array<double, 2> at{0.0, 0.0};  ///< base position (x, y), m in W
+  std::optional<std::uint64_t> seed;   ///< the scenario's default if empty
   std::filesystem::path out = "out/vfa.json";
   std::filesystem::path config_dir = "config";
 };

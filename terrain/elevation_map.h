@@ -21,7 +21,7 @@ namespace surefoot::terrain {
 /// heights[i * cols + j] and the variance of that height (m^2) variances[i * cols + j]; both NaN
 /// where nothing is known. Cells beyond rows * cols are unspecified.
 struct ElevationMap {
-  static constexpr int kMaxCells = 65536;  ///< 256 x 256, as the IDL's MAX_MAP_CELLS
+  static constexpr int kMaxCells = 65536;    ///< 256 x 256, as the IDL's MAX_MAP_CELLS
   static constexpr int kFrameCapacity = 32;  ///< frame name bytes, NUL included
 
   std::array<char, kFrameCapacity> frame{};  ///< NUL-terminated name of the frame ("odom")
@@ -29,11 +29,11 @@ struct ElevationMap {
   /// Controller time (monotonic, or simulated) at which the terrain looked like this; -1 ns for
   /// a map never filled.
   std::chrono::nanoseconds stamp{-1};
-  double origin_x = 0.0;    ///< m, x of cell (0, 0)'s centre
-  double origin_y = 0.0;    ///< m, y of cell (0, 0)'s centre
-  double resolution = 0.0;  ///< m, cell edge, > 0 in a filled map
-  int rows = 0;             ///< cells along x
-  int cols = 0;             ///< cells along y; rows * cols <= kMaxCells
+  double origin_x = 0.0;                   ///< m, x of cell (0, 0)'s centre
+  double origin_y = 0.0;                   ///< m, y of cell (0, 0)'s centre
+  double resolution = 0.0;                 ///< m, cell edge, > 0 in a filled map
+  int rows = 0;                            ///< cells along x
+  int cols = 0;                            ///< cells along y; rows * cols <= kMaxCells
   std::array<float, kMaxCells> heights;    ///< m, NaN = unknown
   std::array<float, kMaxCells> variances;  ///< m^2, NaN = unknown
 

@@ -122,7 +122,8 @@ CellVerdict JudgeLeg(const ElevationMap& map, const VfaSettings& s, const Footho
   for (int k = 1; k < samples; ++k) {
     const double sk = static_cast<double>(k) / samples;
     const double bump = 16.0 * sk * sk * (1.0 - sk) * (1.0 - sk);
-    const Eigen::Vector3d p = q.p_liftoff_W + sk * line + Eigen::Vector3d(0, 0, s.step_height_m * bump);
+    const Eigen::Vector3d p =
+        q.p_liftoff_W + sk * line + Eigen::Vector3d(0, 0, s.step_height_m * bump);
     if ((p.head<2>() - q.p_liftoff_W.head<2>()).norm() < s.foot_radius_m ||
         (p.head<2>() - p_F.head<2>()).norm() < s.foot_radius_m) {
       continue;
@@ -215,7 +216,8 @@ void ValidateVfaSettings(const VfaSettings& s) {
     if (!(value > 0.0 && value <= max)) fail(field, value, range);
   };
   positive("max_map_age_s", s.max_map_age_s, 10.0, "(0, 10] s");
-  if (s.window_cells < 3 || s.window_cells > VfaSettings::kMaxWindowCells || s.window_cells % 2 == 0) {
+  if (s.window_cells < 3 || s.window_cells > VfaSettings::kMaxWindowCells ||
+      s.window_cells % 2 == 0) {
     fail("window_cells", s.window_cells, "an odd integer in [3, 31]");
   }
   positive("max_height_stddev_m", s.max_height_stddev_m, 1.0, "(0, 1] m");
@@ -327,10 +329,22 @@ void Adapt(const ElevationMap* map, const VfaSettings& s, const FootholdQuery& q
   int u0 = best_u, u1 = best_u, v0 = best_v, v1 = best_v;
   for (bool grew = true; grew;) {
     grew = false;
-    if (AllSafe(*out, u1 + 1, u1 + 1, v0, v1)) { ++u1; grew = true; }
-    if (AllSafe(*out, u0 - 1, u0 - 1, v0, v1)) { --u0; grew = true; }
-    if (AllSafe(*out, u0, u1, v1 + 1, v1 + 1)) { ++v1; grew = true; }
-    if (AllSafe(*out, u0, u1, v0 - 1, v0 - 1)) { --v0; grew = true; }
+    if (AllSafe(*out, u1 + 1, u1 + 1, v0, v1)) {
+      ++u1;
+      grew = true;
+    }
+    if (AllSafe(*out, u0 - 1, u0 - 1, v0, v1)) {
+      --u0;
+      grew = true;
+    }
+    if (AllSafe(*out, u0, u1, v1 + 1, v1 + 1)) {
+      ++v1;
+      grew = true;
+    }
+    if (AllSafe(*out, u0, u1, v0 - 1, v0 - 1)) {
+      --v0;
+      grew = true;
+    }
   }
   out->region_cells = {u0, u1, v0, v1};
 
@@ -360,7 +374,8 @@ void Adapt(const ElevationMap* map, const VfaSettings& s, const FootholdQuery& q
   const double ys[4] = {out->CellY(v0) - half, out->CellY(v0) - half, out->CellY(v1) + half,
                         out->CellY(v1) + half};
   for (int k = 0; k < 4; ++k) {
-    region.vertices_W[static_cast<std::size_t>(k)] = Eigen::Vector3d(xs[k], ys[k], surface(xs[k], ys[k]));
+    region.vertices_W[static_cast<std::size_t>(k)] =
+        Eigen::Vector3d(xs[k], ys[k], surface(xs[k], ys[k]));
   }
   // Each edge's half-space contains the normal; n x e points inward for a counter-clockwise
   // polygon seen from +n.

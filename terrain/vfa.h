@@ -63,8 +63,8 @@ inline constexpr int kNumLegs = 4;  ///< FR, FL, RR, RL
 /// The leg figures the VFA needs, from the URDF (MakeVfaLegs): a value.
 struct VfaLeg {
   Eigen::Vector3d p_BThigh = Eigen::Vector3d::Zero();  ///< thigh joint at zero hip angle, m in B
-  double thigh_length = 0.25;  ///< thigh joint to knee, m
-  double calf_length = 0.25;   ///< knee to foot centre, m
+  double thigh_length = 0.25;                          ///< thigh joint to knee, m
+  double calf_length = 0.25;                           ///< knee to foot centre, m
 };
 
 /// The VFA's settings: a value. Defaults as in config/controller.yaml (section terrain.vfa, where
@@ -87,8 +87,8 @@ struct VfaSettings {
   /// How far the terrain may rise above the swinging foot's lowest point before it counts as a
   /// collision, m: absorbs the map's noise near lift-off and touch-down.
   double swing_tolerance_m = 0.01;
-  double step_height_m = 0.08;        ///< swing apex over the lift-off/touch-down line (gait)
-  double foot_radius_m = 0.0265;      ///< foot sphere (URDF)
+  double step_height_m = 0.08;          ///< swing apex over the lift-off/touch-down line (gait)
+  double foot_radius_m = 0.0265;        ///< foot sphere (URDF)
   std::array<VfaLeg, kNumLegs> legs{};  ///< (URDF: MakeVfaLegs)
 };
 
@@ -138,9 +138,9 @@ std::string_view ToString(AdaptStatus status);
 
 /// One reference foothold to adapt: a value.
 struct FootholdQuery {
-  int leg = 0;                                           ///< 0..3 (FR, FL, RR, RL)
-  Eigen::Vector3d p_ref_W = Eigen::Vector3d::Zero();     ///< reference touch-down, m in W
-  Eigen::Vector3d p_liftoff_W = Eigen::Vector3d::Zero(); ///< where the swing starts, m in W
+  int leg = 0;                                            ///< 0..3 (FR, FL, RR, RL)
+  Eigen::Vector3d p_ref_W = Eigen::Vector3d::Zero();      ///< reference touch-down, m in W
+  Eigen::Vector3d p_liftoff_W = Eigen::Vector3d::Zero();  ///< where the swing starts, m in W
   /// Base pose at touch-down (the stride's target pose), for the leg's reach and its calf.
   Eigen::Isometry3d X_WB_touchdown = Eigen::Isometry3d::Identity();
 };
@@ -173,25 +173,27 @@ struct FootholdAdaptation {
   /// centre of the safe cell closest to it, at the region's surface plus a foot radius; the
   /// reference when there is no region.
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
-  bool has_region = false;   ///< false: the whole plane is allowed
-  SafeRegion region;         ///< valid when has_region
-  double map_age_s = 0.0;    ///< age of the map used, s (0 without a map)
+  bool has_region = false;  ///< false: the whole plane is allowed
+  SafeRegion region;        ///< valid when has_region
+  double map_age_s = 0.0;   ///< age of the map used, s (0 without a map)
 
   // The foothold height map (empty, window 0, unless the map was used).
-  int window = 0;            ///< cells per side
-  double resolution = 0.0;   ///< m
-  double x0 = 0.0;           ///< m, centre of cell (0, 0) in W
+  int window = 0;           ///< cells per side
+  double resolution = 0.0;  ///< m
+  double x0 = 0.0;          ///< m, centre of cell (0, 0) in W
   double y0 = 0.0;
-  int i0 = 0;                ///< map cell of (0, 0)
+  int i0 = 0;  ///< map cell of (0, 0)
   int j0 = 0;
-  int chosen_u = -1;         ///< the chosen cell, -1 when none
+  int chosen_u = -1;  ///< the chosen cell, -1 when none
   int chosen_v = -1;
-  std::array<int, 4> region_cells{};  ///< u_min, u_max, v_min, v_max of the region's rectangle
-  std::array<float, kMaxCells> heights{};        ///< m, NaN unknown
+  std::array<int, 4> region_cells{};       ///< u_min, u_max, v_min, v_max of the region's rectangle
+  std::array<float, kMaxCells> heights{};  ///< m, NaN unknown
   std::array<CellVerdict, kMaxCells> verdicts{};
   int safe_cells = 0;
 
-  CellVerdict verdict(int u, int v) const { return verdicts[static_cast<std::size_t>(u * window + v)]; }
+  CellVerdict verdict(int u, int v) const {
+    return verdicts[static_cast<std::size_t>(u * window + v)];
+  }
   double height(int u, int v) const { return heights[static_cast<std::size_t>(u * window + v)]; }
   double CellX(int u) const { return x0 + u * resolution; }
   double CellY(int v) const { return y0 + v * resolution; }

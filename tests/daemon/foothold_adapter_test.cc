@@ -34,8 +34,8 @@ const config::ControllerConfig& Shipped() {
 
 // Publishes a map with an 8 cm gap at x in (0.51, 0.59) (planks 12 cm high) stamped at 10 s.
 void PublishGapMap(MapSource* maps) {
-  const auto made = terrain::testing::MakeMap(
-      [](double x, double) { return x > 0.51 && x < 0.59 ? 0.0 : 0.12; });
+  const auto made =
+      terrain::testing::MakeMap([](double x, double) { return x > 0.51 && x < 0.59 ? 0.0 : 0.12; });
   maps->BeginWrite() = *made;
   maps->Publish();
 }
@@ -81,8 +81,9 @@ TEST(FootholdAdapter, BlindNoMapAndOldMapsLeaveTheWholePlaneSaidOncePerChange) {
   EXPECT_EQ(adapter.Adapt(q, true, now, out), terrain::AdaptStatus::kAdapted);
   ASSERT_EQ(lines.size(), 4u);
   EXPECT_EQ(lines[1], "blind walk: footholds not adapted, no safe regions");
-  EXPECT_EQ(lines[2], "the latest elevation map is 2 s old (at most 0.5 s): the safe regions are "
-                      "the whole plane");
+  EXPECT_EQ(lines[2],
+            "the latest elevation map is 2 s old (at most 0.5 s): the safe regions are "
+            "the whole plane");
   EXPECT_EQ(lines[3], "footholds adapted on elevation map #1");
   EXPECT_EQ(adapter.counts()[static_cast<std::size_t>(terrain::AdaptStatus::kNoMap)], 2u);
 }
@@ -90,11 +91,13 @@ TEST(FootholdAdapter, BlindNoMapAndOldMapsLeaveTheWholePlaneSaidOncePerChange) {
 TEST(FootholdAdapter, AMapAidedFootholdLeavesTheGapAndItsTargetGetsTheRegion) {
   auto maps = std::make_unique<MapSource>();
   PublishGapMap(maps.get());
-  FootholdAdapter adapter(MakeVfaSettings(Shipped(), Aliengo()), maps.get(), [](std::string_view) {});
+  FootholdAdapter adapter(MakeVfaSettings(Shipped(), Aliengo()), maps.get(),
+                          [](std::string_view) {});
   std::array<terrain::FootholdQuery, 1> q{terrain::testing::QueryAt(0.53, 0.0, 0.12, 0)};
   q[0].p_liftoff_W = Eigen::Vector3d(0.43, 0.0, 0.1465);
   std::array<terrain::FootholdAdaptation, 1> out;
-  ASSERT_EQ(adapter.Adapt(q, true, terrain::testing::MapTime(), out), terrain::AdaptStatus::kAdapted);
+  ASSERT_EQ(adapter.Adapt(q, true, terrain::testing::MapTime(), out),
+            terrain::AdaptStatus::kAdapted);
   EXPECT_LT(out[0].p_W.x(), 0.50);
 
   mpc::TouchdownTarget target;
@@ -107,7 +110,8 @@ TEST(FootholdAdapter, AMapAidedFootholdLeavesTheGapAndItsTargetGetsTheRegion) {
   EXPECT_EQ(target.normal_W, out[0].region.normal_W);
   // As the MPC's foot-placement term reads it: inside at the foothold, outside in the gap.
   EXPECT_GE((target.region.A * target.p_WF + target.region.b).minCoeff(), 0.0);
-  EXPECT_LT((target.region.A * Eigen::Vector3d(0.55, 0.0, 0.0265) + target.region.b).minCoeff(), 0.0);
+  EXPECT_LT((target.region.A * Eigen::Vector3d(0.55, 0.0, 0.0265) + target.region.b).minCoeff(),
+            0.0);
 
   // Without a region the target keeps its normal and allows the whole plane.
   terrain::FootholdAdaptation none;

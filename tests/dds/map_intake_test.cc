@@ -10,9 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <optional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -119,9 +119,10 @@ TEST(MapIntake, AMapNotAfterTheLastTakenIsOutOfOrder) {
 TEST(MapIntake, TakesGoodMapsInTheControllersClockAndCountsTheBadOnes) {
   auto sink = std::make_unique<MapSource>();
   std::int64_t wall = kNow;
-  MapIntake intake(config::TerrainMapConfig{}, *sink,
-                   [] { return std::chrono::nanoseconds(std::chrono::seconds(42)); },
-                   /*log=*/false, [&] { return wall; });
+  MapIntake intake(
+      config::TerrainMapConfig{}, *sink,
+      [] { return std::chrono::nanoseconds(std::chrono::seconds(42)); },
+      /*log=*/false, [&] { return wall; });
   Fixture f;
   ASSERT_TRUE(intake.Take(f.map));
   const terrain::ElevationMap* map = sink->Latest();
@@ -166,8 +167,9 @@ TEST(MapIntake, TakesGoodMapsInTheControllersClockAndCountsTheBadOnes) {
 
 TEST(MapIntake, LogsEachReasonOnce) {
   auto sink = std::make_unique<MapSource>();
-  MapIntake intake(config::TerrainMapConfig{}, *sink, [] { return std::chrono::nanoseconds(0); },
-                   /*log=*/true, [] { return kNow; });
+  MapIntake intake(
+      config::TerrainMapConfig{}, *sink, [] { return std::chrono::nanoseconds(0); },
+      /*log=*/true, [] { return kNow; });
   Fixture f;
   f.map.frame = "map";
   ::testing::internal::CaptureStderr();

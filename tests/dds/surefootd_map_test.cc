@@ -1,8 +1,8 @@
 // Elevation maps into a real surefootd (--hal sim) over loopback DDS, from a separate DDS
 // participant (test_operator.h): with --map-source dds the daemon takes the good maps and refuses
 // the bad ones (a late duplicate of the last map taken, wrong size, a NaN variance under a known
-// height, a stale stamp, another frame, an absurd resolution), says why once per reason on stderr, and
-// reports what it did in Telemetry.maps; it keeps running throughout. With the default
+// height, a stale stamp, another frame, an absurd resolution), says why once per reason on stderr,
+// and reports what it did in Telemetry.maps; it keeps running throughout. With the default
 // --map-source sim, the simulated world's ray caster feeds the controller once it stands (and has
 // an estimate to register the maps with).
 
@@ -91,8 +91,10 @@ class SurefootdMapTest : public ::testing::Test {
 
   // Waits for telemetry whose map counters satisfy `done`.
   template <typename Done>
-  std::optional<surefoot_Telemetry> MapsReach(Done done, std::chrono::nanoseconds timeout = seconds(5)) {
-    return op_->WaitForTelemetry([&](const surefoot_Telemetry& t) { return done(t.maps); }, timeout);
+  std::optional<surefoot_Telemetry> MapsReach(Done done,
+                                              std::chrono::nanoseconds timeout = seconds(5)) {
+    return op_->WaitForTelemetry([&](const surefoot_Telemetry& t) { return done(t.maps); },
+                                 timeout);
   }
 
   std::string robot_;
@@ -130,7 +132,8 @@ TEST_F(SurefootdMapTest, TakesTheGoodMapsAndRefusesTheBadOnes) {
     const char* logged;
   };
   const std::vector<Bad> bad = {
-      {2, [](MapSample* m) { m->heights.resize(100); }, surefoot_MAP_BAD_SIZE, "refused (bad size)"},
+      {2, [](MapSample* m) { m->heights.resize(100); }, surefoot_MAP_BAD_SIZE,
+       "refused (bad size)"},
       {3, [](MapSample* m) { m->variances[17] = std::numeric_limits<float>::quiet_NaN(); },
        surefoot_MAP_BAD_VARIANCE, "refused (bad variance): elevation map #3: variances[17] = nan"},
       {4, [](MapSample* m) { m->sample.stamp_ns -= 5'000'000'000; }, surefoot_MAP_STALE,

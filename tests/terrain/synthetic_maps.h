@@ -12,9 +12,9 @@
 
 namespace surefoot::terrain::testing {
 
-inline constexpr double kResolution = 0.02;  // m, the simulated map's cell
-inline constexpr double kSigma = 0.003;      // m, the simulated map's noise
-inline constexpr double kStandHeight = 0.40; // m, base above the ground it stands on
+inline constexpr double kResolution = 0.02;   // m, the simulated map's cell
+inline constexpr double kSigma = 0.003;       // m, the simulated map's noise
+inline constexpr double kStandHeight = 0.40;  // m, base above the ground it stands on
 
 /// A map of rows x cols cells of 2 cm with cell (0, 0) at (x0, y0), heights h(x, y) (NaN allowed)
 /// plus Gaussian noise of `noise` m (seeded), variance `stddev`^2 where the height is known.

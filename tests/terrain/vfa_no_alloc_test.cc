@@ -10,9 +10,9 @@
 
 #include <Eigen/Core>
 
+#include "terrain/vfa.h"
 #include "tests/terrain/synthetic_maps.h"
 #include "tests/testing/counting_new.h"
-#include "terrain/vfa.h"
 
 namespace surefoot::terrain {
 namespace {
@@ -20,9 +20,9 @@ namespace {
 TEST(VfaNoAllocation, AdaptAllocatesNothing) {
   const auto rugged = testing::MakeMap(
       [](double x, double y) {
-        if (x > 0.51 && x < 0.59) return 0.0;                                    // a gap
+        if (x > 0.51 && x < 0.59) return 0.0;                                     // a gap
         if (std::abs(x - 0.2) < 0.03 && std::abs(y) < 0.03) return std::nan("");  // unseen
-        return x < 0.30 ? 0.12 : 0.15;                                           // a step
+        return x < 0.30 ? 0.12 : 0.15;                                            // a step
       },
       -1.0, -1.0, 100, 100, testing::kSigma, testing::kSigma, 3);
   const auto empty = std::make_unique<ElevationMap>();

@@ -9,8 +9,8 @@
 
 #include "model/algorithms.h"
 #include "model/robot_model.h"
-#include "tests/terrain/synthetic_maps.h"
 #include "terrain/vfa.h"
+#include "tests/terrain/synthetic_maps.h"
 
 namespace surefoot::terrain {
 namespace {
@@ -167,7 +167,7 @@ TEST(Vfa, TheClosestSafePointAcrossAGapIsChosenAndTheRegionIsOnTheFarSide) {
   FootholdAdaptation a;
   Adapt(map.get(), TestSettings(), q, MapTime(), &a);
   ASSERT_EQ(a.status, AdaptStatus::kAdapted);
-  EXPECT_NEAR(a.p_W.x(), 0.80, 1e-9);  // the first cell clear of the far edge
+  EXPECT_NEAR(a.p_W.x(), 0.80, 1e-9);           // the first cell clear of the far edge
   EXPECT_NEAR(a.p_W.z(), 0.12 + 0.0265, 1e-6);  // heights are floats
   EXPECT_GT(a.region.vertices_W[0].x(), 0.75);  // nothing of the hole in the region
   EXPECT_LT(a.region.Margin(q.p_ref_W), 0.0);
@@ -178,9 +178,8 @@ TEST(Vfa, TheFloorOfAMissingPlankIsOutOfReach) {
   // The middle of a 24 cm x 42 cm hole, 12 cm deep: flat, no edge nearby, but with the base at
   // its height over the planks the foot would have to reach 0.49 m (> 0.46 m). The window (30 cm)
   // holds no safe cell: the reference stands, without a region.
-  const auto map = MakeMap([](double x, double y) {
-    return x > 0.41 && x < 0.65 && std::abs(y) < 0.21 ? 0.0 : 0.12;
-  });
+  const auto map = MakeMap(
+      [](double x, double y) { return x > 0.41 && x < 0.65 && std::abs(y) < 0.21 ? 0.0 : 0.12; });
   FootholdQuery q = QueryAt(0.52, 0.0, 0.12);
   q.p_liftoff_W = Eigen::Vector3d(0.36, 0.0, 0.12 + 0.0265);
   FootholdAdaptation a;
@@ -233,15 +232,15 @@ TEST(Vfa, TheMapsNoiseLeavesFlatGroundSafe) {
 TEST(Vfa, NoiseTheMapAdmitsIsUncertainAndNoiseItHidesIsRough) {
   // 3 cm noise: with its variance in the map every cell is uncertain; a map that claims 3 mm
   // for the same heights shows them rough or edged instead, never safe for most cells.
-  const auto honest = MakeMap([](double, double) { return 0.0; }, -1.0, -1.0, 100, 100, 0.03,
-                              0.03, 5);
+  const auto honest =
+      MakeMap([](double, double) { return 0.0; }, -1.0, -1.0, 100, 100, 0.03, 0.03, 5);
   FootholdAdaptation a;
   Adapt(honest.get(), TestSettings(), QueryAt(0.30, 0.10, 0.0), MapTime(), &a);
   EXPECT_EQ(a.status, AdaptStatus::kNoSafeCell);
   EXPECT_EQ(Count(a, CellVerdict::kUncertain), 225);
 
-  const auto lying = MakeMap([](double, double) { return 0.0; }, -1.0, -1.0, 100, 100, 0.03,
-                             testing::kSigma, 5);
+  const auto lying =
+      MakeMap([](double, double) { return 0.0; }, -1.0, -1.0, 100, 100, 0.03, testing::kSigma, 5);
   Adapt(lying.get(), TestSettings(), QueryAt(0.30, 0.10, 0.0), MapTime(), &a);
   EXPECT_LT(a.safe_cells, 20);
   EXPECT_GT(Count(a, CellVerdict::kEdge) + Count(a, CellVerdict::kRough), 200);
@@ -346,7 +345,8 @@ TEST(Vfa, AdaptAllAdaptsEachQuery) {
   const auto map = MakeMap([](double x, double) { return x > 0.51 && x < 0.59 ? 0.0 : 0.12; });
   std::array<FootholdQuery, 4> queries;
   for (int leg = 0; leg < 4; ++leg) {
-    queries[static_cast<std::size_t>(leg)] = QueryAt(leg < 2 ? 0.54 : 0.10, leg % 2 == 0 ? -0.13 : 0.13, 0.12, leg);
+    queries[static_cast<std::size_t>(leg)] =
+        QueryAt(leg < 2 ? 0.54 : 0.10, leg % 2 == 0 ? -0.13 : 0.13, 0.12, leg);
   }
   std::array<FootholdAdaptation, 4> out;
   AdaptAll(map.get(), TestSettings(), queries, MapTime(), out);
@@ -356,7 +356,7 @@ TEST(Vfa, AdaptAllAdaptsEachQuery) {
     EXPECT_EQ(out[static_cast<std::size_t>(leg)].leg, leg);
     EXPECT_EQ(out[static_cast<std::size_t>(leg)].p_W, one.p_W);
   }
-  EXPECT_NE(out[0].p_W, queries[0].p_ref_W);  // front feet moved out of the gap
+  EXPECT_NE(out[0].p_W, queries[0].p_ref_W);                      // front feet moved out of the gap
   EXPECT_EQ(out[2].p_W.head<2>(), queries[2].p_ref_W.head<2>());  // hind feet stay
 }
 
@@ -379,8 +379,10 @@ TEST(Vfa, TheKneeAgreesWithTheModelsForwardKinematics) {
         const Eigen::Vector3d p_WF = config.X_WB * data.p_BF[static_cast<std::size_t>(leg)];
         const Eigen::Vector3d p_WK =
             data.X_WBody[static_cast<std::size_t>(model::BodyIndex(leg, 2))].translation();
-        const Eigen::Vector3d knee = CalcKneePosition(legs[static_cast<std::size_t>(leg)], config.X_WB, p_WF);
-        EXPECT_LT((knee - p_WK).norm(), 1e-6) << "leg " << leg << " thigh " << thigh << " calf " << calf;
+        const Eigen::Vector3d knee =
+            CalcKneePosition(legs[static_cast<std::size_t>(leg)], config.X_WB, p_WF);
+        EXPECT_LT((knee - p_WK).norm(), 1e-6)
+            << "leg " << leg << " thigh " << thigh << " calf " << calf;
       }
     }
   }
@@ -394,7 +396,8 @@ TEST(Vfa, SettingsOutOfRangeAreRefusedByName) {
     ValidateVfaSettings(s);
     FAIL() << "an even window passed";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("terrain.vfa.window_cells = 14"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("terrain.vfa.window_cells = 14"), std::string::npos)
+        << e.what();
   }
   s = TestSettings();
   s.min_leg_extension_m = 0.5;
