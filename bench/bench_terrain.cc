@@ -28,6 +28,7 @@
 #include "daemon/foothold_adapter.h"
 #include "model/robot_model.h"
 #include "sim/elevation_map.h"
+#include "sim/sim_map_feed.h"
 #include "sim/scenario.h"
 #include "sim/sim_config.h"
 #include "sim/simulation.h"

@@ -1,6 +1,7 @@
 #include "sim/daemon_controller.h"
 
 #include "sim/elevation_map.h"
+#include "sim/sim_map_feed.h"
 
 namespace surefoot::sim {
 

@@ -167,26 +167,4 @@ void ElevationMapper::CastRows(HeightGrid* grid, int row_begin, int row_end) {
   }
 }
 
-void ToControllerMap(const HeightGrid& grid, const Eigen::Isometry3d& X_SimB,
-                     const Eigen::Isometry3d& X_WB, double noise_stddev, std::string_view frame,
-                     std::uint64_t sequence, terrain::ElevationMap* out) {
-  const Eigen::Vector3d shift = X_WB.translation() - X_SimB.translation();
-  const int cells = std::min(grid.rows * grid.cols, terrain::ElevationMap::kMaxCells);
-  out->SetFrameName(frame);
-  out->sequence = sequence;
-  out->stamp = grid.stamp;
-  out->origin_x = grid.origin_x + shift.x();
-  out->origin_y = grid.origin_y + shift.y();
-  out->resolution = grid.resolution;
-  out->rows = cells == grid.rows * grid.cols ? grid.rows : 0;  // too large: an empty map
-  out->cols = grid.cols;
-  const auto variance = static_cast<float>(noise_stddev * noise_stddev);
-  for (int k = 0; k < cells; ++k) {
-    const double h = grid.heights[static_cast<std::size_t>(k)];
-    const auto index = static_cast<std::size_t>(k);
-    out->heights[index] = static_cast<float>(h + shift.z());
-    out->variances[index] = std::isfinite(h) ? variance : std::numeric_limits<float>::quiet_NaN();
-  }
-}
-
 }  // namespace surefoot::sim

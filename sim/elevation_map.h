@@ -11,7 +11,6 @@
 
 #include <chrono>
 #include <cstdint>
-#include <string_view>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -20,7 +19,6 @@
 #include "sim/elevation_map_settings.h"
 #include "sim/terrain.h"
 #include "sim/terrain_random.h"
-#include "terrain/elevation_map.h"
 
 namespace surefoot::sim {
 
@@ -104,17 +102,5 @@ class ElevationMapper {
 inline std::uint64_t ElevationMapSeed(std::uint64_t run_seed) {
   return run_seed ^ 0x6d61702d6e6f6973ULL;  // "map-nois"
 }
-
-/// The simulated map as the controller sees it (terrain::ElevationMap): registered in the
-/// controller's odometry frame W with the pose the controller estimated, as a depth-camera map on
-/// the robot is registered with its odometry. The sensor saw the terrain from the true base pose
-/// X_SimB (S: the simulator's world); the controller believed itself at X_WB. The grid moves by
-/// p_WB - p_SimB; the rotation between the frames is left out (both take their yaw from the
-/// IMU, which the simulated one gives without drift, sim/sensors.h), so the grid keeps its axes.
-/// Each known cell's variance is noise_stddev^2 (the sensor's own noise); unknown cells are NaN
-/// in both. Allocates nothing.
-void ToControllerMap(const HeightGrid& grid, const Eigen::Isometry3d& X_SimB,
-                     const Eigen::Isometry3d& X_WB, double noise_stddev, std::string_view frame,
-                     std::uint64_t sequence, terrain::ElevationMap* out);
 
 }  // namespace surefoot::sim

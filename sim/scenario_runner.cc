@@ -12,6 +12,7 @@
 #include "config/config_loader.h"
 #include "config/yaml_reader.h"
 #include "model/algorithms.h"
+#include "model/support_polygon.h"
 #include "sim/elevation_map.h"
 #include "sim/scenario.h"
 #include "sim/sim_config.h"
@@ -82,26 +83,6 @@ std::string JsonNumber(double value) {
 
 double TiltOf(const model::Matrix3& R_WB) { return std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0)); }
 
-// Signed distance (m) of p from the boundary of the triangle a, b, c in the horizontal plane:
-// positive inside (distance to the nearest edge line), negative outside.
-double SupportMargin(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
-                     const Eigen::Vector2d& p) {
-  const auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-    return u.x() * v.y() - u.y() * v.x();
-  };
-  const double orientation = cross(b - a, c - a) >= 0.0 ? 1.0 : -1.0;
-  double margin = std::numeric_limits<double>::infinity();
-  const std::array<Eigen::Vector2d, 3> corners{a, b, c};
-  for (std::size_t i = 0; i < 3; ++i) {
-    const Eigen::Vector2d& from = corners[i];
-    const Eigen::Vector2d edge = corners[(i + 1) % 3] - from;
-    const double length = edge.norm();
-    if (length < 1e-9) return -std::numeric_limits<double>::infinity();
-    margin = std::min(margin, orientation * cross(edge, p - from) / length);
-  }
-  return margin;
-}
-
 // Records what a balance controller does, judged with the ground truth.
 class BalanceRecorder {
  public:
@@ -146,7 +127,7 @@ class BalanceRecorder {
     record.max_clearance_m =
         std::max(record.max_clearance_m, p_foot.z() - terrain_.NominalHeightAt(p_foot.x(), p_foot.y()) -
                                              model_.foot_radius());
-    std::array<Eigen::Vector2d, 3> others;
+    model::Triangle2 others;
     std::size_t corner = 0;
     for (std::size_t leg = 0; leg < model::kNumLegs; ++leg) {
       if (leg != k) others[corner++] = truth.p_WF[leg].head<2>();
@@ -155,7 +136,7 @@ class BalanceRecorder {
     model::CalcForwardKinematics(model_, config, &data_);
     const Eigen::Vector2d com = model::CalcCenterOfMass(model_, &data_).head<2>();
     record.min_com_margin_m =
-        std::min(record.min_com_margin_m, SupportMargin(others[0], others[1], others[2], com));
+        std::min(record.min_com_margin_m, model::CalcSupportMargin(others, com));
   }
 
  private:
@@ -175,7 +156,8 @@ std::string UsageText() {
          "                        [--controller daemon|wbc] [--config DIR] [--telemetry-hz F]\n"
          "                        [--truth-to-controller] [--map | --blind] [--quiet]\n"
          "       surefoot-sim vfa SCENARIO --at X,Y [--seed N] [--out FILE.json]\n"
-         "       surefoot-sim --help\n"
+         "       surefoot-sim run --help\n"
+         "       surefoot-sim emulate --help\n"
          "\n"
          "Runs a scenario (config/scenarios/*.yaml) headless with a controller in lock-step\n"
          "(controller 250 Hz, physics 1 kHz), faster than real time, and writes DIR/metrics.json\n"
@@ -184,8 +166,11 @@ std::string UsageText() {
          "  --seed N              terrain, sensor and solver seed (default: the scenario's)\n"
          "  --out DIR             output folder, created if missing (default out/run)\n"
          "  --duration S          simulated seconds at most (default: the scenario's)\n"
-         "  --controller NAME     daemon: surefootd's controller assembly in lock-step (staged\n"
-         "                        stand-up with gravity feed-forward, then hold; default);\n"
+         "  --controller NAME     daemon (default): surefootd's controller assembly in lock-step:\n"
+         "                        the staged stand-up with gravity feed-forward, the whole-body\n"
+         "                        controller's stand once it ends, and the scenario's walk (the\n"
+         "                        operator's walk --no-probe from its start: the crawl MPC at\n"
+         "                        100 Hz tracked by the WBC at 250 Hz);\n"
          "                        wbc: stand-up, then the whole-body controller's stand and the\n"
          "                        scenario's foot_lifts (three-leg stance); metrics.json then has\n"
          "                        a \"balance\" record\n"
@@ -538,6 +523,12 @@ int RunCommandLine(const std::vector<std::string>& args, const ControllerFactory
   if (args[0] != "run") {
     err << "surefoot-sim: unknown command " << args[0] << "\n" << UsageText();
     return 2;
+  }
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    if (args[i] == "--help" || args[i] == "-h") {
+      out << UsageText();
+      return 0;
+    }
   }
   RunOptions options;
   try {

@@ -1,7 +1,10 @@
 #pragma once
 /// @file
-/// The simulated elevation map fed to a running daemon (library surefoot::sim_daemon): for
-/// `surefootd --hal sim`, whose rt thread steps the in-process world inside hal Read. A post-step
+/// The simulated elevation map as the controller sees it (library surefoot::sim_daemon, above the
+/// sim library: it writes terrain::ElevationMap into daemon::MapSource): ToControllerMap
+/// registers a ray-cast map into the controller's frame, and SimMapFeed feeds it to a running
+/// daemon, for `surefootd --hal sim`, whose rt thread steps the in-process world inside hal Read.
+/// A post-step
 /// hook of the world sweeps the ray caster (sim/elevation_map.h) over the terrain in slices, a
 /// few rows per physics step so that one map is spread over most of its period instead of
 /// stalling one rt cycle, registers each complete map with the controller's odometry at the
@@ -13,14 +16,28 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <string_view>
 
 #include <Eigen/Geometry>
 
 #include "daemon/map_source.h"
 #include "sim/elevation_map.h"
 #include "sim/simulation.h"
+#include "terrain/elevation_map.h"
 
 namespace surefoot::sim {
+
+/// The simulated map as the controller sees it (terrain::ElevationMap): registered in the
+/// controller's odometry frame W with the pose the controller estimated, as a depth-camera map on
+/// the robot is registered with its odometry. The sensor saw the terrain from the true base pose
+/// X_SimB (S: the simulator's world); the controller believed itself at X_WB. The grid moves by
+/// p_WB - p_SimB; the rotation between the frames is left out (both take their yaw from the
+/// IMU, which the simulated one gives without drift, sim/sensors.h), so the grid keeps its axes.
+/// Each known cell's variance is noise_stddev^2 (the sensor's own noise); unknown cells are NaN
+/// in both. Allocates nothing.
+void ToControllerMap(const HeightGrid& grid, const Eigen::Isometry3d& X_SimB,
+                     const Eigen::Isometry3d& X_WB, double noise_stddev, std::string_view frame,
+                     std::uint64_t sequence, terrain::ElevationMap* out);
 
 /// An identity (non-copyable). `sim` and `sink` must outlive it.
 class SimMapFeed {

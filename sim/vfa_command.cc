@@ -13,6 +13,7 @@
 #include "daemon/map_source.h"
 #include "model/robot_model.h"
 #include "sim/elevation_map.h"
+#include "sim/sim_map_feed.h"
 #include "sim/scenario.h"
 #include "sim/scenario_runner.h"
 #include "sim/sim_config.h"

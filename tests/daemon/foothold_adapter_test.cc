@@ -12,25 +12,16 @@
 #include <string>
 #include <vector>
 
-#include "config/config_loader.h"
-#include "model/robot_model.h"
 #include "tests/terrain/synthetic_maps.h"
+#include "tests/testing/aliengo.h"
+#include "tests/testing/shipped_config.h"
 #include "tests/testing/counting_new.h"
 
 namespace surefoot::daemon {
 namespace {
 
-const model::RobotModel& Aliengo() {
-  static const model::RobotModel model =
-      model::RobotModel::LoadFromFile(SUREFOOT_SOURCE_DIR "/config/aliengo.urdf");
-  return model;
-}
-
-const config::ControllerConfig& Shipped() {
-  static const config::ControllerConfig c =
-      config::LoadControllerConfig(SUREFOOT_SOURCE_DIR "/config/controller.yaml");
-  return c;
-}
+using surefoot::testing::Aliengo;
+const config::ControllerConfig& Shipped() { return surefoot::testing::ShippedControllerConfig(); }
 
 // Publishes a map with an 8 cm gap at x in (0.51, 0.59) (planks 12 cm high) stamped at 10 s.
 void PublishGapMap(MapSource* maps) {

@@ -13,22 +13,23 @@
 #include "config/config_loader.h"
 #include "model/algorithms.h"
 #include "model/robot_model.h"
+#include "model/support_polygon.h"
 #include "sim/simulation.h"
-#include "wbc/support_polygon.h"
-#include "wbc/wbc_controller.h"
+#include "sim/wbc_controller.h"
+#include "tests/testing/aliengo.h"
+#include "tests/testing/shipped_config.h"
 
 namespace surefoot::wbc::testing {
 
-inline const model::RobotModel& Aliengo() {
-  static const model::RobotModel model =
-      model::RobotModel::LoadFromFile(SUREFOOT_SOURCE_DIR "/config/aliengo.urdf");
-  return model;
-}
+using sim::WbcController;
+using sim::WbcControllerConfig;
+
+using surefoot::testing::Aliengo;
 
 /// The shipped controller.yaml with a short stand-up (the robot starts at the stance already).
 inline WbcControllerConfig TestControllerConfig() {
   WbcControllerConfig config;
-  config.controller = config::LoadControllerConfig(SUREFOOT_SOURCE_DIR "/config/controller.yaml");
+  config.controller = surefoot::testing::ShippedControllerConfig();
   config.controller.stand_up.duration_s = 0.5;
   return config;
 }
@@ -96,12 +97,12 @@ class WbcSimRig {
   /// Margin (m) of the true CoM inside the triangle of the true feet other than `lifted`.
   double TrueSupportMargin(int lifted) {
     const sim::RobotTruth& truth = simulation_.robot().truth();
-    Triangle2 triangle;
+    model::Triangle2 triangle;
     std::size_t corner = 0;
     for (int leg = 0; leg < model::kNumLegs; ++leg) {
       if (leg != lifted) triangle[corner++] = truth.p_WF[static_cast<std::size_t>(leg)].head<2>();
     }
-    return CalcSupportMargin(triangle, TrueCom().head<2>());
+    return model::CalcSupportMargin(triangle, TrueCom().head<2>());
   }
 
   double weight() const {

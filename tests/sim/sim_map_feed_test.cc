@@ -1,4 +1,5 @@
-// The simulated elevation map in the loop: SimMapFeed (surefootd --hal sim) publishes a map per
+// The simulated elevation map in the loop: ToControllerMap registers it with the controller's
+// odometry; SimMapFeed (surefootd --hal sim) publishes a map per
 // period in slices of rows, registered with the odometry it was given, skips sweeps without
 // odometry and adds no allocation to the world's steps; the lock-step DaemonController
 // registers the runner's maps with its own estimate once it has one.
@@ -10,21 +11,34 @@
 #include <cmath>
 #include <memory>
 
-// GCC 12 flags free() on memory from the counting operator new once it inlines it; here that
-// pairing is the point (both sides are the counter's).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#include "tests/sim/alloc_counter.h"
-#pragma GCC diagnostic pop
+#include "tests/testing/counting_new.h"
 #include "sim/daemon_controller.h"
 #include "sim/scenario.h"
 #include "sim/simulation.h"
 #include "sim_test_util.h"
+#include "tests/sim/terrain_test_world.h"
 
 namespace surefoot::sim {
 namespace {
 
+using std::chrono::milliseconds;
 using testing::Aliengo;
+using testing::TestWorld;
+
+constexpr double kTop = 0.12;     // PlankFieldSpec's default plank top
+constexpr double kSigma = 0.003;  // ElevationMapSettings' default noise
+
+Eigen::Isometry3d BaseAt(double x, double y, double z) {
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.translation() = Eigen::Vector3d(x, y, z);
+  return X_WB;
+}
+
+PlankFieldSpec Planks() {
+  PlankFieldSpec s;
+  s.start_x = {1.0, 1.0};  // rows 0..3 at x in [1.0, 2.015], planks at |y| in [0.0025, 0.2025]
+  return s;
+}
 
 Scenario MissingPlanks() {
   return LoadScenario(SUREFOOT_SOURCE_DIR "/config/scenarios/planks_missing.yaml");
@@ -35,6 +49,36 @@ bool OriginOdometry(Eigen::Isometry3d* X_WB) {
   *X_WB = Eigen::Isometry3d::Identity();
   X_WB->translation() = Eigen::Vector3d(0.0, 0.0, 0.40);
   return true;
+}
+
+TEST(ToControllerMap, RegistersTheMapWithTheControllersOdometry) {
+  TestWorld w;
+  PlankFieldSpec s = Planks();
+  s.missing = {3};
+  const Terrain& t = w.Build(TerrainSpec{.field = s}, 1);
+  ElevationMapper mapper(t, ElevationMapSettings{}, 7);
+  const Eigen::Isometry3d X_SimB = BaseAt(1.5, 0.0, 0.52);
+  mapper.Update(milliseconds(200), X_SimB);
+  // The controller believes itself 1.5 m back and 0.12 m lower (its odometry starts at the
+  // origin, on the ground it stands on) and 1 cm to the left.
+  const Eigen::Isometry3d X_WB = BaseAt(0.0, 0.01, 0.40);
+  auto map = std::make_unique<terrain::ElevationMap>();
+  ToControllerMap(mapper.map(), X_SimB, X_WB, 0.003, "odom", 12, map.get());
+  EXPECT_EQ(map->frame_name(), "odom");
+  EXPECT_EQ(map->sequence, 12u);
+  EXPECT_EQ(map->stamp, milliseconds(200));
+  EXPECT_EQ(map->rows, 100);
+  EXPECT_EQ(map->cols, 100);
+  EXPECT_NEAR(map->origin_x, mapper.map().origin_x - 1.5, 1e-12);
+  EXPECT_NEAR(map->origin_y, mapper.map().origin_y + 0.01, 1e-12);
+  // The planks at 0 in W, the missing plank's floor 12 cm below; variances the sensor's noise.
+  const double plank = map->HeightAt(1.4 - 1.5, -0.12 + 0.01);
+  const double hole = map->HeightAt(1.38 - 1.5, 0.12 + 0.01);
+  EXPECT_NEAR(plank, 0.0, 5 * kSigma);
+  EXPECT_NEAR(hole, -kTop, 5 * kSigma);
+  int i = 0, j = 0;
+  ASSERT_TRUE(map->FindCell(1.4 - 1.5, -0.12 + 0.01, &i, &j));
+  EXPECT_FLOAT_EQ(static_cast<float>(map->variance(i, j)), static_cast<float>(kSigma * kSigma));
 }
 
 TEST(SimMapFeed, PublishesOneRegisteredMapPerPeriodInSlices) {
@@ -95,9 +139,9 @@ TEST(SimMapFeed, AddsNoAllocationToTheWorldsSteps) {
                                           OriginOdometry);
     }
     for (int step = 0; step < 200; ++step) sim.Step();  // ODE's per-thread data, first maps
-    const long before = surefoot::testing::AllocationCount();
+    const long before = g_news.load();
     for (int step = 0; step < 500; ++step) sim.Step();
-    const long after = surefoot::testing::AllocationCount();
+    const long after = g_news.load();
     if (with_feed) {
       EXPECT_GE(feed->published(), 6u);
     }

@@ -11,6 +11,7 @@
 #include "model/robot_model.h"
 #include "terrain/vfa.h"
 #include "tests/terrain/synthetic_maps.h"
+#include "tests/testing/aliengo.h"
 
 namespace surefoot::terrain {
 namespace {
@@ -361,8 +362,7 @@ TEST(Vfa, AdaptAllAdaptsEachQuery) {
 }
 
 TEST(Vfa, TheKneeAgreesWithTheModelsForwardKinematics) {
-  const model::RobotModel model =
-      model::RobotModel::LoadFromFile(std::string(SUREFOOT_SOURCE_DIR) + "/config/aliengo.urdf");
+  const model::RobotModel& model = surefoot::testing::Aliengo();
   const std::array<VfaLeg, kNumLegs> legs = MakeVfaLegs(model);
   model::RobotData data(model);
   model::Configuration config;
