@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <optional>
 #include <sstream>
 #include <type_traits>
 
+#include "daemon/async_log.h"
 #include "idl/dds_topics.h"
 
 namespace surefoot::daemon {
@@ -139,10 +139,11 @@ bool MapIntake::Take(const MapMessage& map) {
     // Once per reason: a broken mapper at 10 Hz must not flood the log (Telemetry.maps counts).
     if (log_ && !logged_[r]) {
       logged_[r] = true;
-      std::fprintf(stderr,
-                   "surefootd: map intake: refused (%s): %s (further maps refused for this "
-                   "reason are counted in telemetry, not logged)\n",
-                   std::string(ToString(verdict.reason)).c_str(), verdict.text.c_str());
+      // Through the daemon's log: a slow stderr must not hold up the dds thread.
+      AsyncLog::Instance().Printf(
+          "surefootd: map intake: refused (%s): %s (further maps refused for this reason are "
+          "counted in telemetry, not logged)",
+          std::string(ToString(verdict.reason)).c_str(), verdict.text.c_str());
     }
     return false;
   }

@@ -96,8 +96,8 @@ class MapIntake {
   /// The wall clock now, ns since the epoch (defaults to CLOCK_REALTIME).
   using WallClock = std::function<std::int64_t()>;
 
-  /// `sink` must outlive the intake; the intake is its only writer. `log`: one stderr line for
-  /// the first refusal of each reason.
+  /// `sink` must outlive the intake; the intake is its only writer. `log`: one line for the first
+  /// refusal of each reason, through the daemon's log (daemon/async_log.h).
   MapIntake(const config::TerrainMapConfig& limits, MapSource& sink, ControllerClock controller_now,
             bool log = true, WallClock wall_now = {});
   MapIntake(const MapIntake&) = delete;

@@ -22,7 +22,7 @@ done
 
 # The paths are the ones configured at build time (the build's prefix, not the test's).
 installed_prefix=$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$build/CMakeCache.txt")
-grep -q '@' "$unit" "$env" && fail "unsubstituted @VARIABLE@ left"
+grep -qE '@[A-Z_]+@' "$unit" "$env" && fail "unsubstituted @VARIABLE@ left"
 for line in "Type=notify" "WatchdogSec=" "Restart=on-failure" "LimitRTPRIO=" "LimitMEMLOCK=" \
             "User=surefoot" "EnvironmentFile=" "ExecStartPre=+" "ExecStart="; do
   grep -q "^$line" "$unit" || fail "$unit has no line $line"
@@ -38,6 +38,21 @@ grep -q "^SUREFOOT_CAN_BITRATE=1000000$" "$env" || fail "bitrate is not 1 Mbit/s
 if command -v systemd-analyze >/dev/null 2>&1; then
   problems=$(systemd-analyze verify "$unit" 2>&1 | grep -v "is not executable: No such file" || true)
   [ -z "$problems" ] || fail "systemd-analyze verify: $problems"
+fi
+
+# Hardened (an exposure below 3.0 by systemd's own rating), with real-time scheduling and memory
+# locking kept: the capabilities, the limits, and no RestrictRealtime.
+for line in "AmbientCapabilities=CAP_SYS_NICE CAP_IPC_LOCK" "RestrictRealtime=no" \
+            "LimitRTPRIO=95" "LimitMEMLOCK=infinity" "ProtectSystem=strict" "UMask=0027"; do
+  grep -q "^$line$" "$unit" || fail "$unit has no line $line"
+done
+if command -v systemd-analyze >/dev/null 2>&1 &&
+   systemd-analyze security --help 2>/dev/null | grep -q -- "--offline"; then
+  rating=$(systemd-analyze security --offline=yes "$unit" 2>&1 |
+           sed -n 's/.*Overall exposure level for [^:]*: \([0-9.]*\).*/\1/p')
+  [ -n "$rating" ] || fail "systemd-analyze security gave no rating"
+  awk -v r="$rating" 'BEGIN { exit !(r < 3.0) }' || fail "exposure $rating, not below 3.0"
+  echo "systemd-analyze security: exposure $rating"
 fi
 
 out=$(SUREFOOT_HAL=sim "$script") || fail "bring-up with SUREFOOT_HAL=sim failed"

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "daemon/async_log.h"
+
 namespace surefoot::daemon {
 namespace {
 
@@ -177,6 +179,7 @@ TEST(MapIntake, LogsEachReasonOnce) {
   f.map.frame = "odom";
   f.map.resolution = 0.0;
   for (int k = 0; k < 20; ++k) intake.Take(f.map);
+  ASSERT_TRUE(AsyncLog::Instance().Flush(2000));  // the lines go through the daemon's log thread
   const std::string log = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 2) << log;
   EXPECT_NE(log.find("refused (wrong frame): elevation map #4: frame = 'map'"), std::string::npos)

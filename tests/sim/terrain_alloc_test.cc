@@ -1,11 +1,14 @@
 // What runs inside the simulation loop allocates nothing once built: Terrain::PreStep, the
-// surface look-up of the near callback, CalcTruth into a sized record, ElevationMapper::Update.
+// surface look-up of the near callback, CalcTruth into a sized record, ElevationMapper::Update and its sweep,
+// and the whole world step with the robot's every link in contact and its ground truth (legs
+// touching and trapped beneath planks).
 // Its own binary: it replaces the global operator new to count allocations.
 #include <gtest/gtest.h>
 
 #include "sim/elevation_map.h"
 #include "sim/terrain.h"
 #include "tests/sim/terrain_test_world.h"
+#include "tests/sim/welded_rig.h"
 #include "tests/testing/counting_new.h"
 
 namespace surefoot::sim {
@@ -73,6 +76,29 @@ TEST(TerrainAllocation, ElevationMapSweepAllocatesNothing) {
   const long after = g_news.load();
   EXPECT_EQ(maps, 5);
   EXPECT_EQ(mapper.map().stamp, std::chrono::milliseconds(400));
+  EXPECT_EQ(after - before, 0);
+}
+
+// The world step (terrain springs, collision of every robot link, the solver, contact records,
+// the robot's truth with its plank-beneath tests) with a leg trapped beneath a plank.
+TEST(TerrainAllocation, WorldStepWithLegsAgainstPlanksAllocatesNothing) {
+  testing::WeldedRig rig;
+  const auto [X_WB, q] = testing::PoseWithFootAt(0, model::Vector3(0.8, 0.6, -1.2),
+                                                 testing::kRowStartX + 0.125, -0.16, 0.045);
+  rig.Place(X_WB, q);
+  rig.Hold(0, 1.0);  // the FR leg pressed up beneath plank 0
+  rig.Step(500);
+  const long before = g_news.load();
+  int trapped = 0;
+  int contacts = 0;
+  for (int k = 0; k < 500; ++k) {
+    rig.Step(1);
+    trapped += rig.truth().plank_on_leg[0].plank >= 0 ? 1 : 0;
+    contacts += rig.sim().world().num_contacts();
+  }
+  const long after = g_news.load();
+  EXPECT_GT(trapped, 450);  // the pressing contact flickers now and then at 1 kHz
+  EXPECT_GT(contacts, 500);
   EXPECT_EQ(after - before, 0);
 }
 
