@@ -69,3 +69,10 @@ endif()
 if(TARGET surefoot_sim_daemon)
   surefoot_add_benchmark(bench_terrain SOURCES bench_terrain.cc DEPS surefoot::sim_daemon)
 endif()
+
+# probing: the stride TO as the planner thread runs it, one state machine step, and one probing
+# walker step (machine + plan + real-time SQP iteration), median and p99.
+if(TARGET surefoot_probing)
+  surefoot_add_benchmark(bench_probing SOURCES bench_probing.cc DEPS surefoot::probing surefoot::config)
+  target_include_directories(bench_probing PRIVATE ${SUREFOOT_SOURCE_ROOT})
+endif()

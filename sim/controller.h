@@ -6,7 +6,9 @@
 /// controller (estimation, MPC, WBC, probing) so that a headless run exercises the same code.
 
 #include <chrono>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -27,6 +29,10 @@ struct ControllerActivity {
   int lifted_leg = -1;          ///< leg of a three-leg stance in progress (0..3), -1 if none
   bool foot_up = false;         ///< that leg's foot is planned off the ground
   bool foot_held = false;       ///< ... and held up (between lift and put-down)
+  /// The operator's walk ended on the controller's own decision (a probing walk's RETURN_SAFE
+  /// when every alternative failed, a stance collapse, a failed plan): it waits for a new
+  /// direction, so the run has nothing more to show once the robot stands.
+  bool walk_ended = false;
 };
 
 /// A controller in lock-step with the simulator: an identity (non-copyable).
@@ -60,6 +66,16 @@ class Controller {
 
   /// What it is doing after the last Step. Default: nothing to report.
   virtual ControllerActivity activity() const { return {}; }
+
+  /// Names of the controller's own telemetry columns (its view of the robot: estimates, plans),
+  /// appended to telemetry.csv after the runner's; default none. Called once, after Reset.
+  virtual std::vector<std::string> TelemetryColumnNames() const { return {}; }
+  /// Their values after the last Step, one per name (NaN where not applicable). Real-time: it
+  /// only writes into `values`.
+  virtual void CalcTelemetry(double* /*values*/) const {}
+  /// Members the controller adds to metrics.json: JSON text of `"name": value` pairs, comma
+  /// separated, without the braces; default none. Called once, when the run ends.
+  virtual std::string MetricsJson() const { return {}; }
 
   /// Short name, as on the command line ("stand").
   virtual std::string_view name() const = 0;

@@ -154,7 +154,8 @@ class BalanceRecorder {
 std::string UsageText() {
   return "usage: surefoot-sim run SCENARIO [--seed N] [--out DIR] [--duration S]\n"
          "                        [--controller daemon|wbc] [--config DIR] [--telemetry-hz F]\n"
-         "                        [--truth-to-controller] [--map | --blind] [--quiet]\n"
+         "                        [--truth-to-controller] [--no-probe] [--map | --blind]\n"
+         "                        [--quiet]\n"
          "       surefoot-sim vfa SCENARIO --at X,Y [--seed N] [--out FILE.json]\n"
          "       surefoot-sim run --help\n"
          "       surefoot-sim emulate --help\n"
@@ -168,9 +169,11 @@ std::string UsageText() {
          "  --duration S          simulated seconds at most (default: the scenario's)\n"
          "  --controller NAME     daemon (default): surefootd's controller assembly in lock-step:\n"
          "                        the staged stand-up with gravity feed-forward, the whole-body\n"
-         "                        controller's stand once it ends, and the scenario's walk (the\n"
-         "                        operator's walk --no-probe from its start: the crawl MPC at\n"
-         "                        100 Hz tracked by the WBC at 250 Hz);\n"
+         "                        controller's stand once it ends, and the scenario's walk from\n"
+         "                        its start: the probing walk (the stride TO's envelope pressed\n"
+         "                        on each foothold before it is trusted) unless the scenario's\n"
+         "                        walk.probe or --no-probe asks for the MPC-only baseline; the\n"
+         "                        MPC at 100 Hz tracked by the WBC at 250 Hz;\n"
          "                        wbc: stand-up, then the whole-body controller's stand and the\n"
          "                        scenario's foot_lifts (three-leg stance); metrics.json then has\n"
          "                        a \"balance\" record\n"
@@ -179,6 +182,8 @@ std::string UsageText() {
          "  --telemetry-hz F      telemetry rows per simulated second, at most one per control\n"
          "                        cycle (default 50)\n"
          "  --truth-to-controller hand the controller the ground truth (debugging only)\n"
+         "  --no-probe            the scenario's walk as the MPC-only baseline (walk --no-probe),\n"
+         "                        whatever its `probe` key says\n"
          "  --map, --blind        the scenario walk map-aided (the simulated elevation map fed\n"
          "                        to the controller) or blind, whatever its use_map says\n"
          "  --quiet               no progress lines on stderr\n"
@@ -236,6 +241,8 @@ RunOptions ParseRunArguments(const std::vector<std::string>& args) {
       options.use_map = use_map;
     } else if (flag == "--quiet" && !inline_value) {
       options.quiet = true;
+    } else if (flag == "--no-probe" && !inline_value) {
+      options.no_probe = true;
     } else if (flag.rfind("-", 0) == 0 && flag.size() > 1) {
       throw UsageError("unknown option " + args[i]);
     } else if (have_scenario) {
@@ -257,6 +264,8 @@ const char* ToString(Outcome outcome) {
       return "fell";
     case Outcome::kTimeOut:
       return "time_out";
+    case Outcome::kWalkStopped:
+      return "walk_stopped";
     case Outcome::kInterrupted:
       return "interrupted";
   }
@@ -281,6 +290,8 @@ void WriteMetricsJson(const RunMetrics& m, const std::filesystem::path& path) {
   json << "  \"course_length_m\": " << JsonNumber(m.course_length_m) << ",\n";
   json << "  \"falls\": " << m.falls << ",\n";
   json << "  \"fall_time_s\": " << (m.falls > 0 ? JsonNumber(m.fall_time_s) : "null") << ",\n";
+  json << "  \"walk_ended_s\": " << (m.walk_ended_s >= 0.0 ? JsonNumber(m.walk_ended_s) : "null")
+       << ",\n";
   json << "  \"fall_reason\": " << (m.falls > 0 ? JsonString(m.fall_reason) : "null") << ",\n";
   json << "  \"fall_events\": [";
   for (std::size_t i = 0; i < m.fall_events.size(); ++i) {
@@ -348,6 +359,7 @@ void WriteMetricsJson(const RunMetrics& m, const std::filesystem::path& path) {
   json << "  \"max_contacts\": " << m.max_contacts << ",\n";
   json << "  \"max_self_contacts\": " << m.max_self_contacts << ",\n";
   json << "  \"dropped_contacts\": " << m.dropped_contacts << ",\n";
+  if (!m.controller_json.empty()) json << "  " << m.controller_json << ",\n";
   const BalanceMetrics& b = m.balance;
   json << "  \"balance\": {\n";
   json << "    \"start_s\": " << (b.start_s >= 0.0 ? JsonNumber(b.start_s) : "null") << ",\n";
@@ -405,9 +417,10 @@ RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_
   if (use_map) {
     mapper.emplace(sim.terrain(), scenario.elevation_map, ElevationMapSeed(metrics.seed));
   }
-  const std::unique_ptr<Controller> made = make_controller(
-      ControllerContext{model, robot_config, controller_config, config.world.gravity_mps2,
-                        options.controller, run_scenario});
+  const std::unique_ptr<Controller> made =
+      make_controller(ControllerContext{model, robot_config, controller_config,
+                                        config.world.gravity_mps2, options.controller,
+                                        run_scenario, !options.no_probe});
   Controller& controller = *made;
 
   // Lock-step: a whole number of physics steps per control cycle.
@@ -438,7 +451,9 @@ RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_
   }
 
   std::filesystem::create_directories(options.out_dir);
-  TelemetryWriter telemetry(options.out_dir / "telemetry.csv");
+  const std::vector<std::string> controller_columns = controller.TelemetryColumnNames();
+  std::vector<double> controller_values(controller_columns.size(), 0.0);
+  TelemetryWriter telemetry(options.out_dir / "telemetry.csv", controller_columns);
   const RobotSim& robot = sim.robot();
   const Terrain& terrain = sim.terrain();
   TerrainTruth terrain_truth;
@@ -459,6 +474,7 @@ RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_
   metrics.balance.foot_lifts_requested = static_cast<int>(scenario.foot_lifts.size());
 
   Outcome outcome = Outcome::kTimeOut;
+  double walk_ended_s = -1.0;  // when the controller's walk ended on its own
   for (long cycle = 0; cycle < cycles; ++cycle) {
     if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
       outcome = Outcome::kInterrupted;
@@ -491,7 +507,9 @@ RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_
       trapped[k] = under;
     }
     terrain.CalcTruth(&terrain_truth);
-    balance.Record(controller.activity(), truth, time_s, &metrics.balance);
+    const ControllerActivity activity = controller.activity();
+    balance.Record(activity, truth, time_s, &metrics.balance);
+    if (activity.walk_ended && walk_ended_s < 0.0) walk_ended_s = metrics.walk_ended_s = time_s;
 
     judge.Observe(time_s, cycle_s, truth, height);
     const bool fallen = judge.fallen();
@@ -508,7 +526,12 @@ RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_
                            &hardware.motor_torques(),
                            terrain_truth.tilted_planks,
                            terrain_truth.broken_blocks,
-                           max_tilt};
+                           max_tilt,
+                           nullptr};
+      if (!controller_values.empty()) {
+        controller.CalcTelemetry(controller_values.data());
+        frame.controller_values = controller_values.data();
+      }
       telemetry.Write(frame);
     }
     if (progress && (cycle + 1) % cycles_per_second == 0) {
@@ -522,6 +545,10 @@ RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_
     }
     if (p_WB.x() >= scenario.course_length) {
       outcome = Outcome::kGoalReached;
+      break;
+    }
+    if (walk_ended_s >= 0.0 && time_s >= walk_ended_s + kStandAfterWalkStop_s && !fallen) {
+      outcome = Outcome::kWalkStopped;
       break;
     }
   }
@@ -538,6 +565,7 @@ RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_
   metrics.trapped_legs = judge.trap_episodes();
   metrics.legs_trapped = judge.legs_trapped();
   metrics.leg_part_contacts = judge.part_contacts();
+  metrics.controller_json = controller.MetricsJson();
   metrics.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
   metrics.telemetry_rows = telemetry.rows();
   terrain.CalcTruth(&terrain_truth);

@@ -47,6 +47,7 @@ struct RunOptions {
   /// map-aided run feeds the controller the simulated elevation map at its rate.
   std::optional<bool> use_map;
   bool quiet = false;                           ///< no progress lines
+  bool no_probe = false;                        ///< the scenario's walk without probing
 };
 
 struct Scenario;
@@ -59,6 +60,9 @@ struct ControllerContext {
   double gravity_mps2;
   const std::string& name;    ///< RunOptions::controller ("daemon" or "wbc")
   const Scenario& scenario;   ///< e.g. its foot_lifts, for the WBC
+  /// Whether the scenario's walk may probe (false: `--no-probe`, the MPC-only baseline; the
+  /// scenario's walk.probe decides otherwise).
+  bool probe_allowed = true;
 };
 /// Builds the run's controller. The sim library has none of its own: surefoot-sim passes one
 /// that builds the daemon's (sim/daemon_controller.h, library surefoot::sim_daemon) or the WBC
@@ -78,7 +82,10 @@ std::string UsageText();
 /// Throws UsageError naming the offending argument.
 RunOptions ParseRunArguments(const std::vector<std::string>& args);
 
-enum class Outcome { kGoalReached, kFell, kTimeOut, kInterrupted };
+/// How a run ended. kWalkStopped: the controller ended its walk on its own (e.g. RETURN_SAFE)
+/// and the robot then stood for kStandAfterWalkStop_s without falling.
+enum class Outcome { kGoalReached, kFell, kTimeOut, kInterrupted, kWalkStopped };
+inline constexpr double kStandAfterWalkStop_s = 10.0;
 const char* ToString(Outcome outcome);
 
 /// One time a foot centre went under a plank (rising edge of Terrain::IsUnderPlank; the older,
@@ -117,7 +124,9 @@ struct BalanceMetrics {
 /// The result of a run, as written to metrics.json: a value.
 ///
 /// metrics.json holds one object with these fields (SI units; null where a value does not apply):
-///  - scenario, seed, controller, outcome ("goal_reached", "fell", "time_out", "interrupted"),
+///  - scenario, seed, controller, outcome ("goal_reached", "fell", "time_out", "interrupted",
+///    "walk_stopped": the controller ended its walk and the robot then stood kStandAfterWalkStop_s),
+///    walk_ended_s (when it ended it, null if never),
 ///    time_s, duration_s, wall_time_s, real_time_factor (time_s / wall_time_s), start_x_m,
 ///    final_x_m, distance_m, course_length_m, min_base_height_m, max_tilt_deg, telemetry_rows;
 ///  - falls (number of falls), fall_time_s and fall_reason (the first fall event's time and cause,
@@ -146,12 +155,15 @@ struct RunMetrics {
   double time_s = 0.0;      ///< simulated time run
   double duration_s = 0.0;  ///< simulated time allowed
   double wall_time_s = 0.0;
+  /// The controller's own members (Controller::MetricsJson), JSON text; empty: none.
+  std::string controller_json;
   double start_x_m = 0.0;
   double final_x_m = 0.0;
   double distance_m = 0.0;       ///< final_x - start_x, along the course (x of W)
   double course_length_m = 0.0;  ///< goal: base x >= this
   int falls = 0;
   double fall_time_s = -1.0;       ///< first fall, -1 if none
+  double walk_ended_s = -1.0;      ///< when the controller ended its walk on its own, -1 if never
   std::string fall_reason;         ///< the first fall event's cause, empty if none
   std::vector<FallEvent> fall_events;
   double min_base_height_m = 0.0;  ///< over the terrain's nominal height

@@ -5,7 +5,9 @@
 
 name: planks                 # shown in logs and metrics
 seed: 1                      # seed of a run that names none (surefoot-sim run --seed N overrides)
-duration: 900                # s of simulated time a run may last (the paper's traversals took 6.5 min)
+duration: 2400               # s of simulated time a run may last: the probing walk moves the base about
+                             # 7.5 cm per 40 s stride, so the 2.3 m course takes about 1250 s (the
+                             # paper took 6.5 min for 1 m on hardware); the baseline ends far sooner
 course_length: 2.6           # m: the run succeeds when the base reaches x >= this (past the field)
 friction: 0.5                # Coulomb coefficient of every terrain surface (the paper's mu_c). [0, 5]
 
@@ -81,9 +83,10 @@ terrain:
     width: 0.8               # m along y, centred. [0.1, 10]
 
 walk:                        # optional: the operator's walk for the daemon controller, as
-                             # `surefootctl walk --no-probe --dir X,Y` (the MPC-only crawl: the
-                             # probing state machine does not exist yet)
+                             # `surefootctl walk --dir X,Y` would command it
   start: 3.0                 # s of simulated time (later if the robot is not standing yet). [0, duration)
   direction: [1.0, 0.0]      # in the base heading frame, x forward; each in [-1, 1], norm >= 0.1
+  probe: true                # optional, default true: the paper's probing walk; false (or
+                             # surefoot-sim run --no-probe): the MPC-only baseline
   use_map: false             # blind (as --blind); true: the elevation map is fed to the controller
                              # and the VFA adapts the footholds (--map). true or false; default false

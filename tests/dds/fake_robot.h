@@ -5,16 +5,19 @@
 // the robot would (standing up and stopping take a few tens of ms), and counts the e-stops and
 // direct stops that reach its "rt" path.
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include "daemon/dds_bridge.h"
 #include "daemon/map_intake.h"
 #include "daemon/map_source.h"
+#include "daemon/spsc_queue.h"
 #include "daemon/wait_free.h"
 
 namespace surefoot::daemon::testing {
@@ -59,7 +62,7 @@ class FakeRobot {
       return snapshot_.cycle;
     };
     hooks.commands = &commands_;
-    hooks.probe_reports = &probe_reports_;
+    hooks.next_probing_record = [this](ProbingRecordData* out) { return records_.Pop(out); };
     hooks.map_intake = &map_intake_;
     hooks.map_source = maps_.get();
     return hooks;
@@ -86,8 +89,20 @@ class FakeRobot {
   }
   int estops() const { return estops_.load(); }
   int stops() const { return stops_.load(); }
-  // The supervisor's side of the probe-report hand-off.
-  void Report(const ProbeReportData& report) { probe_reports_.Write(report); }
+  // The probing walk's side of the record hand-off: a report, or an event.
+  bool Report(const ProbeReportData& report) {
+    ProbingRecordData record;
+    record.is_report = true;
+    record.report = report;
+    return records_.Push(record);
+  }
+  bool ReportEvent(int kind, int leg, const std::string& text) {
+    ProbingRecordData record;
+    record.event_kind = kind;
+    record.leg = leg;
+    std::copy_n(text.data(), std::min(text.size(), record.text.size() - 1), record.text.data());
+    return records_.Push(record);
+  }
   // The terrain side of the map hand-off: the latest map taken (nullptr: none yet). One
   // reader thread only (the test's).
   const terrain::ElevationMap* TakeMap() { return maps_->Latest(); }
@@ -180,7 +195,7 @@ class FakeRobot {
   std::atomic<int> estops_{0};
   std::atomic<int> stops_{0};
   CommandQueue commands_;
-  TripleBuffer<ProbeReportData> probe_reports_;
+  SpscQueue<ProbingRecordData, 64> records_;
   std::unique_ptr<MapSource> maps_ = std::make_unique<MapSource>();
   // The default limits (frame "odom", at most 0.5 s old); the controller's clock is steady_clock.
   MapIntake map_intake_{config::TerrainMapConfig{}, *maps_, [] {
