@@ -85,7 +85,9 @@ probing:
                                 # starts once the estimated CoM is at least
                                 # mpc.support_polygon_margin_m inside. As balance.com_margin_m.
   trusted_load_factor: 1.0      # ... and, as far as the triangle allows (so too while a foot
-                                # presses), where no stance foot carries (quasi-statically, m g
+                                # presses; the press's own force, which mostly loads the
+                                # diagonal foot, is not counted: README, "What stops the other
+                                # four"), where no stance foot carries (quasi-statically, m g
                                 # shared by the CoM's place in the triangle) more than this times
                                 # the largest normal force it held while it was probed: a
                                 # foothold is trusted with what it was shown to hold, no more

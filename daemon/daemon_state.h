@@ -86,6 +86,9 @@ struct ProbingSnapshot {
   std::array<double, 3> f_probe_W{};     ///< N, the envelope force pressed now (NaN: none)
   std::array<double, 3> envelope_min_W{};  ///< N, the current envelope's bounds
   std::array<double, 3> envelope_max_W{};
+  /// N, what each foot's current foothold is trusted with (probing::ProbingStatus; +inf: a
+  /// foothold the walk started on), FR, FL, RR, RL.
+  std::array<double, 4> trusted_load_n{};
 };
 
 /// The crawl as the rt loop and the mpc loop share it. The rt loop sets the request fields; the

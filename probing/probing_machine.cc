@@ -179,6 +179,7 @@ void ProbingMachine::Start(const ProbingInput& in, const Vector2& direction_B) {
   ++motion_.revision;
   status_.active = true;
   status_.phase.fill(LegPhase::kStance);
+  status_.trusted_load_n = trusted_load_;
   status_.probing_leg = -1;
   status_.stop_reason = StopReason::kNone;
 }
@@ -285,6 +286,7 @@ void ProbingMachine::Step(const ProbingInput& in, const StrideResponse* response
   }
 
   status_.probing_leg = leg_;
+  status_.trusted_load_n = trusted_load_;
   status_.f_probe_W.setConstant(kNaN);
   if (leg_ >= 0 && sub_ == Sub::kPress) {
     for (int i = 0; i < motion_.num_forces; ++i) {

@@ -108,6 +108,12 @@ struct ProbingStatus {
   Vector3 f_probe_W = Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
   Vector3 envelope_min_W = Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
   Vector3 envelope_max_W = Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
+  /// What each foot's current foothold is trusted with: the largest normal force it held when
+  /// it was probed, N (+infinity: a foothold the walk started on). The trusted-load limit of
+  /// probing.trusted_load_factor is this times the factor.
+  std::array<double, kNumLegs> trusted_load_n{
+      std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+      std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   StopReason stop_reason = StopReason::kNone;
 };
 

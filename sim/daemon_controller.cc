@@ -193,6 +193,7 @@ std::vector<std::string> DaemonController::TelemetryColumnNames() const {
     }
   }
   names.push_back("ctl_sp_margin");
+  for (int leg = 0; leg < model::kNumLegs; ++leg) names.push_back("ctl_trust_" + std::string(model::LegName(leg)));
   return names;
 }
 
@@ -239,6 +240,9 @@ void DaemonController::CalcTelemetry(double* values) const {
     margin = model::CalcSupportMargin(tri, Eigen::Vector2d(state.estimate.p_WCm[0], state.estimate.p_WCm[1]));
   }
   values[k++] = margin;
+  for (int l = 0; l < model::kNumLegs; ++l) {
+    values[k++] = probing_walk ? probing.trusted_load_n[static_cast<std::size_t>(l)] : kNaN;
+  }
 }
 
 std::string DaemonController::MetricsJson() const {

@@ -21,7 +21,10 @@ probing walk) and terrain.json (sim/eval/terrain_json.h). Figures of a run:
   phases.png (probing walks) each leg's phase of the probing state machine over time, with the
             probes' verdicts;
   probes.png (probing walks, from metrics.json's probing log) each envelope force against the
-            force the foot pressed with, and each probe's foot displacement, by verdict.
+            force the foot pressed with, and each probe's foot displacement, by verdict;
+  stance_loads.png (probing walks) per probe, each stance foot's peak normal force (estimated
+            from joint torques) against what its foothold is trusted with (its probe, ctl_trust_*):
+            the diagonal foot of the pressing one carries most of the press.
 
 An eval folder holds summary.json (sim/eval/summary.h); its figure is suite.png: success rate and
 crossing time per scenario and variant, side by side.
@@ -57,6 +60,7 @@ PHASES = ["stance", "pre_opt", "send", "opt", "move", "detect_contact", "probe",
           "leg_up", "return_safe"]
 PHASE_PROBE = 6
 PHASE_PROBE_AROUND = 7
+PHASE_RETURN_SAFE = 9
 VERDICT_STYLE = {
     "safe": dict(marker="o", color="#1a9850", label="probed: safe"),
     "collapsed": dict(marker="X", color="#d73027", label="probed: collapsed"),
@@ -511,6 +515,76 @@ def plot_probe_forces(log, metrics, out):
     return ", ".join("%d %s" % (n, v) for v, n in sorted(counts.items()))
 
 
+DIAGONAL = {0: 3, 1: 2, 2: 1, 3: 0}  # FR-RL, FL-RR
+
+
+def plot_stance_loads(t, spans, metrics, out):
+    """Per probe of a foothold (a PROBE and PROBE_AROUND span: its five presses), each stance
+    foot's peak normal force estimated from joint torques against what its foothold is trusted
+    with (ctl_trust_*: the largest normal force it held when probed; NaN, a foothold the walk
+    started on, is left out). Returns the summary line, or None when no probe had a trusted
+    stance foot."""
+    time = t.col("time")
+    points = []  # (t0, leg pressing, stance foot, peak N, trusted N)
+    for leg, a, b in spans:
+        for foot in range(4):
+            if foot == leg:
+                continue
+            trusted = t.col("ctl_trust_" + LEGS[foot])[a]
+            if not np.isfinite(trusted) or trusted <= 0.0:
+                continue
+            peak = np.nanmax(t.col("ctl_f_est_%s_z" % LEGS[foot])[a:b + 1])
+            points.append((time[a], leg, foot, peak, trusted))
+    if not points:
+        return None
+    fig, (ax_r, ax_n) = plt.subplots(1, 2, figsize=(13, 5.2), gridspec_kw=dict(width_ratios=[1.4, 1]))
+    diagonal = [p for p in points if DIAGONAL[p[1]] == p[2]]
+    sides = [p for p in points if DIAGONAL[p[1]] != p[2]]
+    for group, style in ((sides, dict(color="#7f7f7f", marker=".", label="the two side feet")),
+                         (diagonal, dict(color="#d62728", marker="o", label="the diagonal foot"))):
+        if not group:
+            continue
+        ax_r.plot([p[0] for p in group], [p[3] / p[4] for p in group], linestyle="none",
+                  markersize=4, alpha=0.7, **style)
+        ax_n.plot([p[4] for p in group], [p[3] for p in group], linestyle="none", markersize=4,
+                  alpha=0.7, **style)
+    ax_r.axhline(1.0, color="black", linewidth=0.8, linestyle="--", label="= trusted load")
+    phases = {k: t.col("ctl_phase_" + name) for k, name in enumerate(LEGS)}
+    marked = False
+    for k in range(4):
+        entering = np.flatnonzero((phases[k][1:] == PHASE_RETURN_SAFE) & (phases[k][:-1] != PHASE_RETURN_SAFE))
+        for i in entering:
+            ax_r.axvline(time[i + 1], color="#9467bd", linewidth=0.8, linestyle=":",
+                         label=None if marked else "a leg enters RETURN_SAFE")
+            marked = True
+    ax_r.set_xlabel("start of the probe [s]")
+    ax_r.set_ylabel("peak normal force / trusted load [-]")
+    ax_r.set_title("Stance feet while another foot presses its envelope (per probe)", fontsize=10)
+    ax_r.grid(True, linewidth=0.3)
+    ax_r.legend(fontsize=8, loc="upper left")
+    high = max(max(p[3] for p in points), max(p[4] for p in points)) * 1.05
+    ax_n.plot([0.0, high], [0.0, high], color="black", linewidth=0.8, linestyle="--",
+              label="peak = trusted")
+    ax_n.set_xlim(0.0, high)
+    ax_n.set_ylim(0.0, high)
+    ax_n.set_aspect("equal")
+    ax_n.set_xlabel("trusted load of the foothold (its probe) [N]")
+    ax_n.set_ylabel("peak normal force during the probe [N]")
+    ax_n.set_title("Peak load against trusted load", fontsize=10)
+    ax_n.grid(True, linewidth=0.3)
+    ax_n.legend(fontsize=8, loc="upper left")
+    fig.suptitle("Stance loads (estimated from joint torques): " + title_of(metrics), fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    ratios = sorted(p[3] / p[4] for p in diagonal)
+    if not ratios:
+        return "%d stance loads of %d probes, no diagonal foot trusted" % (len(points), len(spans))
+    above = sum(1 for r in ratios if r > 1.0)
+    return ("%d probes with a trusted diagonal foot: above its trusted load in %d (peak / trusted: "
+            "median %.2f, max %.2f)" % (len(ratios), above, ratios[len(ratios) // 2], ratios[-1]))
+
+
 CONTROLLER_COLUMNS = ["ctl_probing_leg", "ctl_f_probe_x", "ctl_f_probe_y", "ctl_f_probe_z",
                       "ctl_f_mpc_x", "ctl_f_mpc_y", "ctl_f_mpc_z", "ctl_com_x", "ctl_com_y"]
 
@@ -556,6 +630,14 @@ def plot_run(run_dir, out_dir, probe_index, all_probes=False):
         chosen = choose_probes(spans, entries, 4)
         plot_fig7(t, spans, entries, chosen, metrics, os.path.join(out_dir, "fig7.png"))
         print("wrote %s: %d of %d probes" % (os.path.join(out_dir, "fig7.png"), len(chosen), len(spans)))
+    if all(t.has(c) for c in ["ctl_trust_" + leg for leg in LEGS] + ["ctl_f_est_%s_z" % leg for leg in LEGS]):
+        what = plot_stance_loads(t, spans, metrics, os.path.join(out_dir, "stance_loads.png"))
+        if what:
+            print("wrote %s: %s" % (os.path.join(out_dir, "stance_loads.png"), what))
+        else:
+            print("no trusted stance foot while pressing: stance_loads.png not drawn")
+    else:
+        print("no ctl_trust_* columns: stance_loads.png not drawn")
     index = min(max(probe_index, 0), len(spans) - 1)
     plot_fig8(t, spans, entries, index, metrics, os.path.join(out_dir, "fig8.png"))
     print("wrote %s: probe %d of %d, %s" % (os.path.join(out_dir, "fig8.png"), index + 1, len(spans),

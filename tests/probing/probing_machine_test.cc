@@ -448,6 +448,9 @@ double RlLoadAtTheNextMove(double trusted_load_factor) {
       30.0));
   EXPECT_NEAR(rig.machine().trusted_loads()[kRL], 60.0, 1e-9);
   EXPECT_TRUE(std::isinf(rig.machine().trusted_loads()[0]));
+  // The status (telemetry's ctl_trust_*, the state segment) says the same.
+  EXPECT_NEAR(rig.machine().status().trusted_load_n[kRL], 60.0, 1e-9);
+  EXPECT_TRUE(std::isinf(rig.machine().status().trusted_load_n[0]));
   const int next = order[2];
   EXPECT_EQ(next, 2);  // RR
   EXPECT_TRUE(rig.RunUntil([&] { return rig.machine().phase(next) == LegPhase::kMove; }, 10.0));

@@ -50,9 +50,15 @@ TEST(EvalPlotTest, DrawsFigures7And8AndTheProbingRecordOfAProbingRun) {
   const ChildResult plot =
       RunSim({"plot", (dir / "run").string(), "--out", (dir / "png").string()});
   ASSERT_EQ(plot.exit_code, 0) << plot.err;
-  for (const char* name : {"path.png", "fig7.png", "fig8.png", "phases.png", "probes.png"}) {
+  for (const char* name :
+       {"path.png", "fig7.png", "fig8.png", "phases.png", "probes.png", "stance_loads.png"}) {
     EXPECT_GT(PngSize(dir / "png" / name).first, 600u) << name;
   }
+  // FL probes twice (diagonal RR, trusted 80 N, carries 100 N), FR once (diagonal RL: no limit).
+  EXPECT_NE(plot.out.find("stance_loads.png: 2 probes with a trusted diagonal foot: above its "
+                          "trusted load in 2 (peak / trusted: median 1.25, max 1.25)"),
+            std::string::npos)
+      << plot.out;
   EXPECT_NE(plot.out.find("3 footholds probed (1 collapsed, 2 safe)"), std::string::npos)
       << plot.out;
   EXPECT_NE(plot.out.find("fig7.png: 3 of 3 probes"), std::string::npos) << plot.out;

@@ -56,6 +56,7 @@ def main(out):
     names += ["ctl_com_x", "ctl_com_y"]
     names += ["ctl_foot_%s_%s" % (leg, a) for leg in LEGS for a in "xyz"]
     names += ["ctl_sp_margin"]
+    names += ["ctl_trust_" + leg for leg in LEGS]
     rows = []
     log = []
     for i in range(int(DURATION_S * RATE_HZ)):
@@ -94,6 +95,9 @@ def main(out):
         row["ctl_com_x"] = bx - 0.02 + 0.01 * math.sin(t)
         row["ctl_com_y"] = 0.03 * (1 if probing == 0 else -1 if probing == 1 else 0)
         row["ctl_sp_margin"] = 0.04 if probing >= 0 else nan
+        # Trusted with 80 N (RL: a foothold the walk started on, no limit); stance feet carry 100 N.
+        for leg in LEGS:
+            row["ctl_trust_" + leg] = nan if leg == "RL" else 80.0
         rows.append(row)
     for leg, start, holds, verdict, attempt, point in PROBES:
         bx = 0.3 + 0.02 * start
