@@ -68,8 +68,9 @@ Commands (each gets surefootd's reply: accepted, or refused and why):
                  network, or a freeze longer than --lease)
       --dir X,Y      direction in the base frame (x forward, y left), default 1,0
       --target X,Y   walk to (X, Y) m in the odometry frame instead, then stand
-      --speed V      m/s, default 0.025 (the crawl's pace; surefootd refuses a speed it
-                     cannot walk at and replies the range it can)
+      --speed V      m/s, default 0.025 (the crawl's pace, its fastest; with --no-probe a
+                     slower speed takes shorter steps; the probing walk paces itself and
+                     takes only the default; surefootd replies the range it can walk at)
       --yaw-rate W   rad/s, default 0
       --no-probe     do not probe footholds (the MPC-only baseline)
       --blind        do not use the elevation map

@@ -145,6 +145,8 @@ void ValidateCommandLimits(const CommandLimits& limits) {
   RequireInRange("dds.limits.max_target_distance", limits.max_target_distance, 0.0, 100.0, true,
                  " m");
   RequireInRange("dds.limits.min_speed", limits.min_speed, 0.0, limits.max_speed, false, " m/s");
+  RequireInRange("dds.limits.probing_speed", limits.probing_speed, 0.0, limits.max_speed, false,
+                 " m/s");
   RequireInRange("dds.limits.max_sessions", limits.max_sessions, 1, 4096, false, "");
   RequireInRange("dds.limits.max_sessions_per_writer", limits.max_sessions_per_writer, 1, 4096,
                  false, "");
@@ -291,6 +293,14 @@ Verdict CommandValidator::Validate(const CommandRequest& command, const RobotCon
     if (!speed_ok) {
       verdict.text += limits_.speed_note;
       return verdict;
+    }
+    if (walk.probe && limits_.probing_speed > 0.0 &&
+        !(std::abs(walk.speed - limits_.probing_speed) <= 1e-9 * limits_.probing_speed)) {
+      std::ostringstream text;
+      text << "walk.speed = " << walk.speed << " m/s is out of range for a probing walk: ["
+           << limits_.probing_speed << ", " << limits_.probing_speed << "] m/s"
+           << limits_.probing_speed_note;
+      return Refuse(RefusalReason::kOutOfRange, text.str());
     }
     if (
         !check.Within("walk.yaw_rate", walk.yaw_rate, -limits_.max_yaw_rate,

@@ -144,6 +144,11 @@ struct CommandLimits {
   /// Whether the probing state machine runs (false: a walk with probe = true and return-safe,
   /// which walks back over the footholds probing found safe, are refused as kUnavailable).
   bool probing = true;
+  /// m/s: a probing walk's speed must be this, within 1e-9 relative (the probing walk moves one
+  /// probed foothold at a time and cannot walk at a chosen speed; surefootctl sends the crawl's
+  /// pace by default); 0: any speed the range allows. [0, max_speed]
+  double probing_speed = 0.0;
+  std::string probing_speed_note;  ///< why (for the refusal)
 };
 
 /// Throws std::invalid_argument naming the field ("dds.limits.max_age"), the value and the

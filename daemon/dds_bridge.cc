@@ -88,7 +88,12 @@ std::string Describe(const ValidatedCommand& command) {
     } else {
       text << "direction (" << walk.direction_B[0] << ", " << walk.direction_B[1] << ") in B";
     }
-    text << " at " << walk.speed << " m/s, yaw rate " << walk.yaw_rate << " rad/s";
+    if (walk.probe) {
+      text << ", at the pace its probes allow";  // the speed is not its to choose
+    } else {
+      text << " at " << walk.speed << " m/s";
+    }
+    text << ", yaw rate " << walk.yaw_rate << " rad/s";
   }
   return text.str();
 }

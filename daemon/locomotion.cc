@@ -81,7 +81,7 @@ void Locomotion::Step(const DaemonState& state) {
     seen_request_ = state.walk.request;
     stop_sent_ = false;
     const auto& d = state.walk.direction_B;
-    walker_.Walk(t, x0, Eigen::Vector2d(d[0], d[1]));
+    walker_.Walk(t, x0, Eigen::Vector2d(d[0], d[1]), state.walk.speed);
   }
   if (state.walk.stopping && !stop_sent_) {
     stop_sent_ = true;

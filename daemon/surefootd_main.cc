@@ -158,16 +158,24 @@ int Main(int argc, char** argv) {
   bridge_config.limits.locomotion = true;  // the crawl MPC (Locomotion) on the mpc thread
   // A probing walk and return-safe need a probing component, which Locomotion reports.
   bridge_config.limits.probing = daemon.locomotion().probing_available();
-  // The crawl walks at the gait's pace (one target distance per stride) and does not turn: a
-  // walk asking for another speed is refused with this range rather than walked at the pace.
+  // The crawl walks at most at the gait's pace (one target distance per stride; slower: shorter
+  // steps, mpc::CrawlWalker::Walk) and does not turn: a faster walk is refused with this range.
+  // The probing walk cannot choose its speed (it moves when its footholds are probed): it is
+  // sent at the pace, surefootctl's default, and any other speed is refused.
   const double pace = controller.gait.target_distance_m / controller.gait.stride_duration_s;
   bridge_config.limits.max_speed = pace * (1.0 + 1e-9);
-  bridge_config.limits.min_speed = pace * (1.0 - 1e-9);
+  bridge_config.limits.min_speed = 0.0;  // (0, max]
+  bridge_config.limits.probing_speed = pace;
   {
     std::ostringstream note;
-    note << " (the crawl walks at the gait's pace: " << controller.gait.target_distance_m
-         << " m per " << controller.gait.stride_duration_s << " s stride = " << pace << " m/s)";
+    note << " (the crawl's fastest is the gait's pace: " << controller.gait.target_distance_m
+         << " m per " << controller.gait.stride_duration_s << " s stride = " << pace
+         << " m/s; slower walks take shorter steps)";
     bridge_config.limits.speed_note = note.str();
+    std::ostringstream probing;
+    probing << " (the probing walk moves one probed foothold at a time and cannot walk at a "
+               "chosen speed: send the default, the crawl's pace; --speed is for --no-probe walks)";
+    bridge_config.limits.probing_speed_note = probing.str();
   }
   bridge_config.limits.max_yaw_rate = 0.0;
   // Before the hardware is activated: a DDS or security misconfiguration stops us here.

@@ -61,6 +61,7 @@ CrawlWalker::CrawlWalker(const CentroidalModel& model, const config::MpcConfig& 
       solver_(problem_, mpc, MakeSqpSettings(mpc)),
       horizon_s_(mpc.horizon_s) {
   Validate(gait_, settings_);
+  step_m_ = gait_.target_distance_m;
   const model::Vector12 q = model::NominalStanceJoints();
   for (int leg = 0; leg < kNumFeet; ++leg) {
     Matrix3 J;
@@ -100,10 +101,14 @@ void CrawlWalker::Reset(double t, const StateVector& x0, bool walk) {
 
 void CrawlWalker::Stand(double t, const StateVector& x0) { Reset(t, x0, false); }
 
-void CrawlWalker::Walk(double t, const StateVector& x0, const Eigen::Vector2d& direction_B) {
+void CrawlWalker::Walk(double t, const StateVector& x0, const Eigen::Vector2d& direction_B,
+                       double speed_mps) {
   if (!direction_B.allFinite()) return;
   const double norm = direction_B.norm();
   direction_B_ = norm > 1e-9 ? Eigen::Vector2d(direction_B / norm) : Eigen::Vector2d::Zero();
+  if (speed_mps > 0.0) {  // NaN and non-positive speeds fail this
+    step_m_ = std::min(gait_.target_distance_m, speed_mps * gait_.stride_duration_s);
+  }
   // A walk whose plan has run out (a stop that finished, or Steps that ceased) starts afresh.
   if (walking_ && t >= planned_end_) walking_ = false;
   if (walking_ && stop_requested_) {
@@ -149,7 +154,7 @@ bool CrawlWalker::PlanStride() {
   const Vector6 start = StandingPose(planned_feet_);
   Vector6 target = start;
   const Eigen::Matrix2d R2 = YawRotation2(yaw_);
-  target.head<2>() += gait_.target_distance_m * (R2 * direction_B_);
+  target.head<2>() += step_m_ * (R2 * direction_B_);
   const Matrix3 R = CalcRotationFromZyx(target.segment<3>(3));
   const std::array<int, 4> order = CrawlLegOrder(settings_.first_leg);
   const double slot = gait_.stride_duration_s / 4.0;

@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -72,11 +73,18 @@ class CrawlWalker {
   /// height above x0's feet; the feet where x0 has them. Ends any walk at once. Real-time safe.
   void Stand(double t, const StateVector& x0);
   /// Starts a crawl at t from x0 in `direction_B` (a unit vector in the base heading frame, x
-  /// forward; it is normalised; a zero vector steps in place; a non-finite one is ignored).
-  /// While walking it changes the direction of the strides planned from then on; during a stop
-  /// it walks on after the swing in progress; once the plan has run out (a finished stop, or no
-  /// Step for a stride) it starts afresh from x0. Real-time safe.
-  void Walk(double t, const StateVector& x0, const Eigen::Vector2d& direction_B);
+  /// forward; it is normalised; a zero vector steps in place; a non-finite one is ignored) at
+  /// `speed_mps`: each stride moves the base min(speed x stride_duration_s, target_distance_m),
+  /// so the gait's pace (target_distance_m / stride_duration_s) is the fastest and a slower walk
+  /// takes shorter steps in the same time (+infinity, the default: the pace; a speed that is not
+  /// a positive number is ignored). While walking it changes the direction and the speed of the
+  /// strides planned from then on; during a stop it walks on after the swing in progress; once
+  /// the plan has run out (a finished stop, or no Step for a stride) it starts afresh from x0.
+  /// Real-time safe.
+  void Walk(double t, const StateVector& x0, const Eigen::Vector2d& direction_B,
+            double speed_mps = std::numeric_limits<double>::infinity());
+  /// The base's advance per stride the strides planned from now on take, m.
+  double step_length() const { return step_m_; }
   /// Finishes the swing in progress (if any), cancels the later ones and moves the base over the
   /// feet to stand; takes effect at the next Step. Real-time safe.
   void Stop();
@@ -130,6 +138,7 @@ class CrawlWalker {
   bool stop_requested_ = false;
   bool stopping_ = false;
   Eigen::Vector2d direction_B_ = Eigen::Vector2d::UnitX();
+  double step_m_ = 0.0;  // base advance per stride (Walk's speed), m
   double yaw_ = 0.0;
   double height_ = 0.0;            // base reference height, m
   Vector6 stride_target_ = Vector6::Zero();  // target pose of the last planned stride

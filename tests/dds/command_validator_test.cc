@@ -456,5 +456,38 @@ TEST(CommandValidatorTest, RefusesASpeedBelowTheMinimumWithTheRangeAndWhy) {
   EXPECT_TRUE(validator.Validate(walk, Robot(OperatorMode::kStanding)).accepted);
 }
 
+// A probing walk cannot choose its speed: any other than probing_speed is refused, with why; the
+// same speed in a walk without probing is in range.
+TEST(CommandValidatorTest, AProbingWalkTakesOnlyTheProbingSpeed) {
+  CommandLimits limits;
+  limits.max_speed = 0.025;
+  limits.probing_speed = 0.025;
+  limits.probing_speed_note = " (it paces itself)";
+  CommandValidator validator(limits);
+  CommandRequest walk = Command(CommandKind::kWalk);
+  walk.walk.probe = true;
+  walk.walk.speed = 0.01;
+  Verdict verdict = validator.Validate(walk, Robot(OperatorMode::kStanding));
+  EXPECT_EQ(verdict.reason, RefusalReason::kOutOfRange);
+  EXPECT_EQ(verdict.text,
+            "walk.speed = 0.01 m/s is out of range for a probing walk: [0.025, 0.025] m/s (it "
+            "paces itself)");
+  walk = Command(CommandKind::kWalk, 2);
+  walk.walk.probe = false;
+  walk.walk.speed = 0.01;
+  EXPECT_TRUE(validator.Validate(walk, Robot(OperatorMode::kStanding)).accepted);
+  walk = Command(CommandKind::kWalk, 3);
+  walk.walk.probe = true;
+  walk.walk.speed = 0.025;
+  EXPECT_TRUE(validator.Validate(walk, Robot(OperatorMode::kStanding)).accepted);
+  limits.probing_speed = 0.05;  // beyond max_speed
+  try {
+    CommandValidator bad(limits);
+    FAIL() << "accepted probing_speed 0.05 above max_speed 0.025";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "dds.limits.probing_speed = 0.05 m/s is out of range: [0, 0.025] m/s");
+  }
+}
+
 }  // namespace
 }  // namespace surefoot::daemon

@@ -293,6 +293,44 @@ TEST_F(SurefootdTest, WalkCrawlsForwardAndCtrlCOnTheClientStopsItStanding) {
   EXPECT_FALSE(State().safety.damping);
 }
 
+// The estimated feet's mean position along x, m.
+double MeanFootX(const daemon::DaemonState& state) {
+  double x = 0.0;
+  for (const auto& p : state.estimate.p_WF) x += 0.25 * p[0];
+  return x;
+}
+
+// The walk's speed is what the crawl walks at: a quarter of the pace (config/controller.yaml's
+// gait: 0.1 m per 4 s stride, one swing per second) takes steps of a quarter length, so standing
+// to standing the feet move the speed times the swings made, about one a second.
+TEST_F(SurefootdTest, AWalkAtAQuarterOfThePaceTakesQuarterSteps) {
+  StandUp();
+  const double speed = 0.025 / 4.0;
+  const double x0 = MeanFootX(State());
+  ChildProcess walk({kSurefootctl, "--json", "--robot", robot_, "--timeout", "2", "walk",
+                     "--no-probe", "--speed", "0.00625"});
+  ASSERT_TRUE(Eventually([this] { return State().mode == daemon::ControlMode::kWalking; },
+                         seconds(3)))
+      << Log() << walk.Peek().out << walk.Peek().err;
+  const auto start = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(seconds(10));
+  walk.Signal(SIGINT);
+  const ChildResult ended = walk.Wait(seconds(10));
+  EXPECT_EQ(ended.exit_code, 0) << ended.out << ended.err;
+  EXPECT_TRUE(Contains(ended.out, "at 0.00625 m/s")) << ended.out;  // the reply says it
+  ASSERT_TRUE(Eventually([this] { return State().mode == daemon::ControlMode::kBalancing; },
+                         seconds(6)))
+      << Log();
+  const double walked_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // The feet's mean advance, standing: each swing moves one foot a step, so a quarter step per
+  // swing (the base sways +-9 cm into each swing's support triangle, and stands where the last
+  // one left it). Swings: one per second from 0.5 s, the one in progress at the stop finished;
+  // at the pace the same time would have moved them four times as far.
+  const double moved = MeanFootX(State()) - x0;
+  EXPECT_GT(moved, speed * (10.0 - 2.0)) << "moved " << moved << " m in " << walked_s << " s";
+  EXPECT_LT(moved, speed * (walked_s + 2.0)) << "moved " << moved << " m in " << walked_s << " s";
+}
+
 TEST_F(SurefootdTest, LosingTheWalkingOperatorStopsTheRobot) {
   StandUp();
   ChildProcess walk({kSurefootctl, "--json", "--robot", robot_, "--timeout", "2", "--lease",

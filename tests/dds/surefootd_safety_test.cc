@@ -306,12 +306,19 @@ TEST_F(SurefootdOperatorSafetyTest, AWalkRightAfterAnEStopInOneBurstIsRefused) {
 TEST_F(SurefootdSafetyTest, AWalkSpeedTheCrawlCannotWalkAtIsRefusedWithTheRange) {
   StartDaemon();
   StandUp();
-  const ChildResult walk = Ctl({"walk", "--no-probe", "--speed", "0.001"});
+  const ChildResult walk = Ctl({"walk", "--no-probe", "--speed", "0.03"});
   EXPECT_EQ(walk.exit_code, 1) << walk.out << walk.err;
   EXPECT_EQ(JsonField(walk.out, "reason"), "out-of-range") << walk.out;
   EXPECT_TRUE(Contains(JsonField(walk.out, "text"),
-                       "walk.speed = 0.001 m/s is out of range: [0.025, 0.025] m/s"))
+                       "walk.speed = 0.03 m/s is out of range: (0, 0.025] m/s"))
       << walk.out;
+  // The probing walk paces itself: a speed of its own is refused, with why.
+  const ChildResult probing = Ctl({"walk", "--speed", "0.01"});
+  EXPECT_EQ(probing.exit_code, 1) << probing.out << probing.err;
+  EXPECT_EQ(JsonField(probing.out, "reason"), "out-of-range") << probing.out;
+  EXPECT_TRUE(Contains(JsonField(probing.out, "text"),
+                       "walk.speed = 0.01 m/s is out of range for a probing walk: [0.025, 0.025]"))
+      << probing.out;
   std::this_thread::sleep_for(milliseconds(300));
   EXPECT_EQ(State().mode, daemon::ControlMode::kBalancing);
 }

@@ -2,9 +2,11 @@
 // the policy reference for the WBC: validation, the rolling plan, the base shifts, Stop, and the
 // conversions between the estimate, the policy and the WBC's reference.
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -184,6 +186,46 @@ TEST(CrawlWalkerTest, ANewDirectionTurnsTheNextStride) {
     EXPECT_NEAR(step.x(), 0.0, 1e-9) << "leg " << leg;
     EXPECT_NEAR(step.y(), d, 1e-9) << "leg " << leg;
   }
+}
+
+// A walk at half the gait's pace takes half-length steps in the same time; faster than the pace
+// it keeps the pace; a speed that is not positive leaves the step as it was.
+TEST(CrawlWalkerTest, TheSpeedSetsTheStepLengthUpToTheGaitsPace) {
+  const config::ControllerConfig& cfg = ShippedConfig();
+  const double pace = cfg.gait.target_distance_m / cfg.gait.stride_duration_s;
+  auto first_stride_step = [&](double speed) {
+    CrawlWalker walker(AliengoCentroidal(), cfg.mpc, cfg.gait);
+    const mpc::StateVector x0 = testing::StandingState();
+    walker.Walk(0.0, x0, Eigen::Vector2d(1.0, 0.0), speed);
+    // Each leg's first touch-down target, x (the same start in each run).
+    std::array<double, 4> step{};
+    std::array<bool, 4> seen{};
+    RunOnModel(&walker, x0, 0.0, 3.0, [&](double) {
+      const mpc::Plan& plan = walker.solution().plan;
+      for (int i = 0; i < plan.schedule.num_swings(); ++i) {
+        const auto leg = static_cast<std::size_t>(plan.schedule.swing(i).leg);
+        if (seen[leg] || plan.schedule.swing(i).t_liftoff >= cfg.gait.stride_duration_s) continue;
+        step[leg] = plan.touchdowns[static_cast<std::size_t>(i)].p_WF.x();
+        seen[leg] = true;
+      }
+    });
+    EXPECT_TRUE(seen[3]);
+    return std::make_pair(walker.step_length(), step[3]);
+  };
+  const auto [full, full_rl] = first_stride_step(pace);
+  const auto [half, half_rl] = first_stride_step(0.5 * pace);
+  const auto [fast, fast_rl] = first_stride_step(10.0 * pace);
+  EXPECT_NEAR(full, cfg.gait.target_distance_m, 1e-12);
+  EXPECT_NEAR(half, 0.5 * cfg.gait.target_distance_m, 1e-12);
+  EXPECT_NEAR(fast, cfg.gait.target_distance_m, 1e-12);
+  // RL's first foothold moves forward by the step (its nominal offset is the same in each).
+  EXPECT_NEAR(full_rl - half_rl, 0.5 * cfg.gait.target_distance_m, 1e-9);
+  EXPECT_NEAR(fast_rl, full_rl, 1e-9);
+  CrawlWalker walker(AliengoCentroidal(), cfg.mpc, cfg.gait);
+  walker.Walk(0.0, testing::StandingState(), Eigen::Vector2d(1.0, 0.0), 0.5 * pace);
+  walker.Walk(0.0, testing::StandingState(), Eigen::Vector2d(1.0, 0.0), 0.0);
+  walker.Walk(0.0, testing::StandingState(), Eigen::Vector2d(1.0, 0.0), std::nan(""));
+  EXPECT_NEAR(walker.step_length(), 0.5 * cfg.gait.target_distance_m, 1e-12);
 }
 
 // Walk again after a stop that finished while no Step ran (the daemon stands then): a new
