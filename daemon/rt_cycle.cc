@@ -59,14 +59,6 @@ bool Upright(const hal::RobotState& measured) {
   return z_z > 0.82;
 }
 
-// Whether any swing of `plan` is still to end after time t (s).
-bool HasSwingAfter(const mpc::Plan& plan, double t) {
-  for (int i = 0; i < plan.schedule.num_swings(); ++i) {
-    if (plan.schedule.swing(i).t_touchdown > t) return true;
-  }
-  return false;
-}
-
 // Throws if `pose` (named `field`) leaves the joint limits of `robot`.
 void RequireInsideLimits(const config::RobotConfig& robot, const JointArray& pose,
                          const char* field) {
@@ -242,8 +234,8 @@ void RtCycle::UpdateWalk(std::chrono::nanoseconds now) {
       EndWalk(false);  // the probing walk has stopped (its foot back on a safe foothold)
       return;
     }
-  } else if (state_.walk.stopping && !HasSwingAfter(solution->plan, t)) {
-    EndWalk(false);  // stopped: the plan has no swing left
+  } else if (state_.walk.stopping && solution->finished) {
+    EndWalk(false);  // stopped: the last swing is down and the base over the feet
     return;
   }
   // With the estimate: a swing foot that touches down a little early is put in stance.

@@ -41,6 +41,7 @@ void Validate(const config::GaitConfig& g, const CrawlWalkerSettings& s) {
   CheckRange("CrawlWalkerSettings.com_margin_m", s.com_margin_m, 0.0, 0.2, false);
   CheckRange("CrawlWalkerSettings.first_leg", s.first_leg, 0.0, 3.0, false);
   CheckRange("CrawlWalkerSettings.stop_shift_s", s.stop_shift_s, 0.0, 10.0, true);
+  CheckRange("CrawlWalkerSettings.stop_tolerance_m", s.stop_tolerance_m, 0.0, 0.2, true);
   CheckRange("CrawlWalkerSettings.support_polygon_lead_s", s.support_polygon_lead_s, 0.0, 10.0,
              false);
 }
@@ -238,7 +239,10 @@ void CrawlWalker::ApplyStop(double t) {
     --num_waypoints_;
   }
   AddWaypoint(t_end, pose_end);
-  AddWaypoint(t_end + settings_.stop_shift_s, StandingPose(feet));
+  const Vector6 standing = StandingPose(feet);
+  AddWaypoint(t_end + settings_.stop_shift_s, standing);
+  t_stand_ = t_end + settings_.stop_shift_s;
+  stand_xy_ = standing.head<2>();
   planned_feet_ = feet;
   planned_end_ = t_end;
   stopping_ = true;
@@ -315,15 +319,19 @@ void CrawlWalker::Publish(double t, SqpStatus status) {
   solution_.plan = problem_.plan;
   solution_.policy = solver_.policy();
   solution_.t_solved = t;
+  solution_.finished = !walking_;
   ++solution_.sequence;
 }
 
 SqpStatus CrawlWalker::Step(double t, const StateVector& x0) {
   DropPast(t);
   if (stop_requested_) ApplyStop(t);
-  if (stopping_ && num_swings_ == 0) {
-    walking_ = false;
-    stopping_ = false;
+  if (stopping_ && num_swings_ == 0 && t >= t_stand_) {
+    const bool there = (x0.segment<2>(idx::kBasePosition) - stand_xy_).norm() <= settings_.stop_tolerance_m;
+    if (there || t >= t_stand_ + settings_.stop_shift_s) {
+      walking_ = false;
+      stopping_ = false;
+    }
   }
   if (walking_ && !stopping_) {
     const double slot = gait_.stride_duration_s / 4.0;

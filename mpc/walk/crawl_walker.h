@@ -38,7 +38,7 @@ struct MpcSolution {
   SqpStatus status = SqpStatus::kIterationLimit;
   std::uint64_t sequence = 0;  ///< 1 for the first published solution, +1 for each one after
   /// The walk that made it has ended: the plan stands (the probing walk's own stop; the crawl's
-  /// end is read from its plan instead).
+  /// stop once its last swing is down and the base has moved over the feet).
   bool finished = false;
 };
 
@@ -52,6 +52,9 @@ struct CrawlWalkerSettings {
   bool support_polygon = true;  ///< support-polygon constraint on the next swing leg
   /// Duration of the base's move to the standing pose after Stop, s, (0, 10].
   double stop_shift_s = 0.5;
+  /// The stop is over once the base (x0's) is this close to that pose horizontally after the
+  /// move, m, (0, 0.2]; or, should it lag behind, another stop_shift_s later.
+  double stop_tolerance_m = 0.01;
   /// The support polygon begins this long before the lift-off, s, [0, 10].
   double support_polygon_lead_s = 0.2;
 };
@@ -98,7 +101,9 @@ class CrawlWalker {
   SqpStatus WarmUp(double t, const StateVector& x0, int iterations);
 
   const MpcSolution& solution() const { return solution_; }
-  /// True from Walk until the last swing of a stop has touched down.
+  /// True from Walk until a stop's last swing has touched down and the base has moved over the
+  /// feet (stop_shift_s after it, once within stop_tolerance_m of the standing pose, or
+  /// stop_shift_s later at most); the published solution's `finished` is its negation.
   bool walking() const { return walking_; }
   const SqpInfo& info() const { return solver_.info(); }
   const OptimalControlProblem& problem() const { return problem_; }
@@ -143,6 +148,8 @@ class CrawlWalker {
   double height_ = 0.0;            // base reference height, m
   Vector6 stride_target_ = Vector6::Zero();  // target pose of the last planned stride
   double planned_end_ = 0.0;       // touch-down of the last planned swing
+  double t_stand_ = 0.0;           // a stop's move over the feet ends
+  Eigen::Vector2d stand_xy_ = Eigen::Vector2d::Zero();  // ... there
   std::array<Vector3, kNumFeet> planned_feet_{};  // footholds after every planned swing
   std::array<Vector3, kNumFeet> stance_feet_{};   // where x0 last had each stance foot
   std::array<PlannedSwing, kMaxSwings> swings_{};

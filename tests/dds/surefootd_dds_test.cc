@@ -307,6 +307,7 @@ TEST_F(SurefootdTest, AWalkAtAQuarterOfThePaceTakesQuarterSteps) {
   StandUp();
   const double speed = 0.025 / 4.0;
   const double x0 = MeanFootX(State());
+  const double offset0 = EstimatedX(State()) - x0;  // the base less the feet's centre, standing
   ChildProcess walk({kSurefootctl, "--json", "--robot", robot_, "--timeout", "2", "walk",
                      "--no-probe", "--speed", "0.00625"});
   ASSERT_TRUE(Eventually([this] { return State().mode == daemon::ControlMode::kWalking; },
@@ -323,12 +324,16 @@ TEST_F(SurefootdTest, AWalkAtAQuarterOfThePaceTakesQuarterSteps) {
       << Log();
   const double walked_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // The feet's mean advance, standing: each swing moves one foot a step, so a quarter step per
-  // swing (the base sways +-9 cm into each swing's support triangle, and stands where the last
-  // one left it). Swings: one per second from 0.5 s, the one in progress at the stop finished;
+  // swing (the base sways +-9 cm into each swing's support triangle). Swings: one per second from 0.5 s, the one in progress at the stop finished;
   // at the pace the same time would have moved them four times as far.
   const double moved = MeanFootX(State()) - x0;
   EXPECT_GT(moved, speed * (10.0 - 2.0)) << "moved " << moved << " m in " << walked_s << " s";
   EXPECT_LT(moved, speed * (walked_s + 2.0)) << "moved " << moved << " m in " << walked_s << " s";
+  // The stop ends with the base over the feet again (the walker's standing pose over the feet's
+  // centre), not where the last swing's support triangle had it (up to 9 cm off). Measured: 0.3
+  // cm behind the feet's centre, where the stand-up had it 3.4 cm ahead (the two standing poses
+  // differ by that much; not examined further).
+  EXPECT_NEAR(EstimatedX(State()) - MeanFootX(State()), 0.0, 0.015) << "standing: " << offset0;
 }
 
 TEST_F(SurefootdTest, LosingTheWalkingOperatorStopsTheRobot) {

@@ -158,6 +158,47 @@ TEST(CrawlWalkerTest, StopKeepsTheSwingInProgressAndNoLaterOne) {
   EXPECT_EQ(walker.solution().plan.schedule.num_swings(), 0);
 }
 
+// After a stop's last touch-down the walk goes on for stop_shift_s while the base moves over the
+// feet; only then is it finished (the daemon then stands the robot where the base is).
+TEST(CrawlWalkerTest, AStopFinishesWithTheBaseOverTheFeet) {
+  const config::ControllerConfig& cfg = ShippedConfig();
+  CrawlWalker walker(AliengoCentroidal(), cfg.mpc, cfg.gait);
+  const mpc::StateVector x0 = testing::StandingState();
+  walker.Walk(0.0, x0, Eigen::Vector2d(1.0, 0.0));
+  mpc::StateVector x = RunOnModel(&walker, x0, 0.0, 1.75, [](double) {});  // RL landed, FL swings
+  walker.Stop();
+  const double t_stand = 2.0 + walker.settings().stop_shift_s;
+  x = RunOnModel(&walker, x, 1.75, t_stand - 0.05, [&](double) {
+    EXPECT_TRUE(walker.walking());
+    EXPECT_FALSE(walker.solution().finished);
+  });
+  double t_finished = -1.0;
+  const double t_end = t_stand + walker.settings().stop_shift_s + 0.05;
+  x = RunOnModel(&walker, x, t_stand - 0.05, t_end, [&](double t) {
+    if (t_finished < 0.0 && walker.solution().finished) t_finished = t;
+  });
+  EXPECT_FALSE(walker.walking());
+  ASSERT_GE(t_finished, t_stand - 1e-9);
+  // The base reference stands over the feet: the feet's centre less the nominal stance's; and
+  // the base (the model following the MPC) is there within the tolerance.
+  mpc::NodeParams p;
+  walker.solution().plan.Sample(AliengoCentroidal(), t_end, &p);
+  Eigen::Vector2d feet = Eigen::Vector2d::Zero();
+  for (int leg = 0; leg < 4; ++leg) {
+    feet += 0.25 * walker.solution().plan.FindFoothold(leg, t_end).head<2>();
+  }
+  EXPECT_LT((x.segment<2>(mpc::idx::kBasePosition) - p.x_ref.segment<2>(mpc::idx::kBasePosition)).norm(),
+            walker.settings().stop_tolerance_m)
+      << "finished at " << t_finished << " s";
+  mpc::NodeKinematics kin;
+  AliengoCentroidal().CalcKinematics(x0, mpc::InputVector::Zero(), false, &kin);
+  Eigen::Vector2d feet0 = Eigen::Vector2d::Zero();
+  for (int leg = 0; leg < 4; ++leg) feet0 += 0.25 * kin.p_WF[static_cast<std::size_t>(leg)].head<2>();
+  // The base less the feet's centre, standing at the nominal pose.
+  const Eigen::Vector2d offset0 = x0.segment<2>(mpc::idx::kBasePosition) - feet0;
+  EXPECT_LT((p.x_ref.segment<2>(mpc::idx::kBasePosition) - feet - offset0).norm(), 0.005);
+}
+
 // A new direction while walking applies from the next stride planned: each foot's touch-down
 // target in the second stride is the target distance to the left of its first-stride one.
 TEST(CrawlWalkerTest, ANewDirectionTurnsTheNextStride) {
