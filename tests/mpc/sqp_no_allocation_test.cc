@@ -31,7 +31,7 @@ void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -104,7 +104,7 @@ TEST(SqpNoAllocationTest, TheCounterSeesEigenHeapAllocations) {
   Eigen::MatrixXd m(30, 30);
   m.setZero();
   g_counting = false;
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
   EXPECT_GE(g_mallocs.load(), 1);
 #else
   GTEST_SKIP() << "malloc is the sanitizer's in this build; only operator new is counted";
