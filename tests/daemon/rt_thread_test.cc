@@ -50,8 +50,9 @@ TEST(RtThreadTest, PinnedThreadRunsOnItsCpu) {
   EXPECT_EQ(cpu.load(), 0);
 }
 
-// AddressSanitizer's runtime replaces mlockall with a no-op that succeeds.
-#if defined(__SANITIZE_ADDRESS__)
+// The sanitizer runtimes (AddressSanitizer's, ThreadSanitizer's) replace mlockall with a no-op
+// that succeeds.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 constexpr bool kMlockallIsReal = false;
 #else
 constexpr bool kMlockallIsReal = true;
