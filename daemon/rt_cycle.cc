@@ -27,7 +27,7 @@ void CopyProbingStatus(const probing::ProbingStatus& in, ProbingSnapshot* out) {
   Copy(in.f_probe_W, &out->f_probe_W);
   Copy(in.envelope_min_W, &out->envelope_min_W);
   Copy(in.envelope_max_W, &out->envelope_max_W);
-  for (std::size_t l = 0; l < out->trusted_load_n.size(); ++l) out->trusted_load_n[l] = in.trusted_load_n[l];
+  out->trusted_load_n = in.trusted_load_n;
 }
 
 // The estimate as plain numbers, for the other threads and the state segment.

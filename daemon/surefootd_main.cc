@@ -172,10 +172,9 @@ int Main(int argc, char** argv) {
          << " m per " << controller.gait.stride_duration_s << " s stride = " << pace
          << " m/s; slower walks take shorter steps)";
     bridge_config.limits.speed_note = note.str();
-    std::ostringstream probing;
-    probing << " (the probing walk moves one probed foothold at a time and cannot walk at a "
-               "chosen speed: send the default, the crawl's pace; --speed is for --no-probe walks)";
-    bridge_config.limits.probing_speed_note = probing.str();
+    bridge_config.limits.probing_speed_note =
+        " (the probing walk moves one probed foothold at a time and cannot walk at a chosen "
+        "speed: send the default, the crawl's pace; --speed is for --no-probe walks)";
   }
   bridge_config.limits.max_yaw_rate = 0.0;
   // Before the hardware is activated: a DDS or security misconfiguration stops us here.

@@ -455,6 +455,19 @@ def plot_phases(t, log, metrics, out):
     plt.close(fig)
 
 
+def identity_axes(ax, low, high, label, xlabel, ylabel, title, legend_size):
+    """Square axes over [low, high] on both sides with the dashed line y = x, labelled."""
+    ax.plot([low, high], [low, high], color="#777777", linewidth=0.8, linestyle="--", label=label)
+    ax.set_xlim(low, high)
+    ax.set_ylim(low, high)
+    ax.set_aspect("equal")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, linewidth=0.3)
+    ax.legend(fontsize=legend_size, loc="upper left")
+
+
 def plot_probe_forces(log, metrics, out):
     """From the probing log: every envelope force against the force pressed (per axis), and
     every probe's foot displacement over time."""
@@ -479,16 +492,8 @@ def plot_probe_forces(log, metrics, out):
                           markeredgecolor="black", markeredgewidth=0.3, alpha=0.8, label=label)
                 low, high = min(low, e, p), max(high, e, p)
     pad = 0.05 * (high - low) + 1.0
-    ax_f.plot([low - pad, high + pad], [low - pad, high + pad], color="#777777", linewidth=0.8,
-              linestyle="--", label="pressed = envelope")
-    ax_f.set_xlim(low - pad, high + pad)
-    ax_f.set_ylim(low - pad, high + pad)
-    ax_f.set_aspect("equal")
-    ax_f.set_xlabel("envelope force (stride TO) [N]")
-    ax_f.set_ylabel("force pressed on the foothold [N]")
-    ax_f.set_title("Envelope forces against the forces pressed", fontsize=10)
-    ax_f.grid(True, linewidth=0.3)
-    ax_f.legend(fontsize=7, loc="upper left")
+    identity_axes(ax_f, low - pad, high + pad, "pressed = envelope", "envelope force (stride TO) [N]",
+                  "force pressed on the foothold [N]", "Envelope forces against the forces pressed", 7)
     counts = {}
     for entry in log:
         verdict = entry.get("verdict", "?")
@@ -563,16 +568,8 @@ def plot_stance_loads(t, spans, metrics, out):
     ax_r.grid(True, linewidth=0.3)
     ax_r.legend(fontsize=8, loc="upper left")
     high = max(max(p[3] for p in points), max(p[4] for p in points)) * 1.05
-    ax_n.plot([0.0, high], [0.0, high], color="black", linewidth=0.8, linestyle="--",
-              label="peak = trusted")
-    ax_n.set_xlim(0.0, high)
-    ax_n.set_ylim(0.0, high)
-    ax_n.set_aspect("equal")
-    ax_n.set_xlabel("trusted load of the foothold (its probe) [N]")
-    ax_n.set_ylabel("peak normal force during the probe [N]")
-    ax_n.set_title("Peak load against trusted load", fontsize=10)
-    ax_n.grid(True, linewidth=0.3)
-    ax_n.legend(fontsize=8, loc="upper left")
+    identity_axes(ax_n, 0.0, high, "peak = trusted", "trusted load of the foothold (its probe) [N]",
+                  "peak normal force during the probe [N]", "Peak load against trusted load", 8)
     fig.suptitle("Stance loads (estimated from joint torques): " + title_of(metrics), fontsize=10)
     fig.tight_layout()
     fig.savefig(out, dpi=110, bbox_inches="tight")

@@ -324,8 +324,9 @@ TEST_F(SurefootdTest, AWalkAtAQuarterOfThePaceTakesQuarterSteps) {
       << Log();
   const double walked_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // The feet's mean advance, standing: each swing moves one foot a step, so a quarter step per
-  // swing (the base sways +-9 cm into each swing's support triangle). Swings: one per second from 0.5 s, the one in progress at the stop finished;
-  // at the pace the same time would have moved them four times as far.
+  // swing (the base sways +-9 cm into each swing's support triangle). Swings: one per second
+  // from 0.5 s, the one in progress at the stop finished; at the pace the same time would have
+  // moved them four times as far.
   const double moved = MeanFootX(State()) - x0;
   EXPECT_GT(moved, speed * (10.0 - 2.0)) << "moved " << moved << " m in " << walked_s << " s";
   EXPECT_LT(moved, speed * (walked_s + 2.0)) << "moved " << moved << " m in " << walked_s << " s";
