@@ -521,15 +521,30 @@ void ProbingMachine::StartPress(const ProbingInput& in) {
   ++motion_.revision;
   holds_done_ = 0;
   max_displacement_ = 0.0;
+  hold_force_sum_.setZero();
+  hold_samples_ = 0;
   for (Vector3& f : applied_) f.setConstant(kNaN);
 }
 
 void ProbingMachine::UpdatePress(const ProbingInput& in) {
   const auto l = static_cast<std::size_t>(leg_);
   max_displacement_ = std::max(max_displacement_, (in.p_WF[l] - p_contact_).norm());
-  while (holds_done_ < kNumEnvelopeForces &&
-         in.t >= sequence_.segments[static_cast<std::size_t>(holds_done_)].t_end) {
-    applied_[static_cast<std::size_t>(holds_done_++)] = in.f_WF[l];
+  // What a hold applied: the estimated force averaged over the hold's second half, once the MPC's
+  // change from the previous force is over. Not the sample at the hold's end: there the MPC has
+  // already gone on to the next force, or, after the last (the heaviest), released the foot.
+  while (holds_done_ < kNumEnvelopeForces) {
+    const mpc::ProbingForceSegment& seg = sequence_.segments[static_cast<std::size_t>(holds_done_)];
+    if (in.t < seg.t_end) {
+      if (in.t >= 0.5 * (seg.t_begin + seg.t_end)) {
+        hold_force_sum_ += in.f_WF[l];
+        ++hold_samples_;
+      }
+      break;
+    }
+    applied_[static_cast<std::size_t>(holds_done_++)] =
+        hold_samples_ > 0 ? Vector3(hold_force_sum_ / static_cast<double>(hold_samples_)) : in.f_WF[l];
+    hold_force_sum_.setZero();
+    hold_samples_ = 0;
   }
   if (max_displacement_ > settings_.probing.collapse_displacement_m) {
     Report(in, ProbeVerdict::kCollapsed);

@@ -304,6 +304,9 @@ class ProbingMachine {
   int holds_done_ = 0;
   double max_displacement_ = 0.0;
   std::array<Vector3, kNumEnvelopeForces> applied_{};
+  // The hold in progress: the estimated force summed over its second half (UpdatePress).
+  Vector3 hold_force_sum_ = Vector3::Zero();
+  int hold_samples_ = 0;
 
   MotionPlan motion_;
   ProbingStatus status_;

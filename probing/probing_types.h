@@ -55,7 +55,7 @@ struct ProbeReport {
   Vector3 p_target_WF = Vector3::Zero();  ///< where the foot was sent
   Vector3 p_WF = Vector3::Zero();  ///< where it made contact (the target when it made none)
   std::array<Vector3, kNumEnvelopeForces> envelope_W{};  ///< in the order pressed
-  /// Estimated foot force at the end of each hold (NaN for holds not reached).
+  /// Estimated foot force of each hold, averaged over its second half (NaN for holds not reached).
   std::array<Vector3, kNumEnvelopeForces> applied_W{};
   int forces_applied = 0;    ///< holds completed
   double displacement_m = 0.0;  ///< largest foot displacement from the contact while pressing

@@ -143,6 +143,25 @@ TEST_F(ProbingMachineTest, PressesTheEnvelopeInIncreasingNormalForceEachForItsHo
   EXPECT_DOUBLE_EQ(m.forces[0].f_W.z(), 40.0);
 }
 
+// What a probe reports it applied, and so what the foothold is trusted with, is each hold's force
+// over the hold, not the sample at its end: there the force is already the next hold's, or after
+// the last (the heaviest) the released foot's.
+TEST_F(ProbingMachineTest, EachHoldReportsTheForceHeldOverItNotTheSampleAtItsEnd) {
+  rig_.press_follows_plan = true;
+  rig_.Start();
+  ASSERT_TRUE(Run([&] { return !log_.reports().empty(); }, 20.0));
+  const ProbeReport& r = log_.reports().front();
+  ASSERT_EQ(r.verdict, ProbeVerdict::kSafe);
+  ASSERT_EQ(r.forces_applied, kNumEnvelopeForces);
+  for (std::size_t i = 0; i < r.applied_W.size(); ++i) {
+    EXPECT_NEAR((r.applied_W[i] - r.envelope_W[i]).norm(), 0.0, 1e-9) << "hold " << i;
+  }
+  EXPECT_DOUBLE_EQ(r.applied_W.back().z(), 120.0);
+  // The foothold, once the leg is done, is trusted with the heaviest hold, not the release.
+  ASSERT_TRUE(RunTurn(kRL));
+  EXPECT_DOUBLE_EQ(rig_.machine().status().trusted_load_n[static_cast<std::size_t>(kRL)], 120.0);
+}
+
 TEST_F(ProbingMachineTest, SupportPolygonHoldsFromBeforeLiftOffUntilTheLegIsDone) {
   rig_.Start();
   ASSERT_TRUE(Run([&] { return rig_.machine().phase(kRL) == LegPhase::kDetectContact; }, 10.0));

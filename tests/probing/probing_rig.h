@@ -49,6 +49,11 @@ class ProbingRig {
   bool planner_fails = false;        ///< answer with an unusable status
   bool planner_silent = false;       ///< never answer
   double dt = 0.01;                  ///< the mpc period
+  /// The pressing foot's force follows the hold in progress (the MPC tracking the envelope) and
+  /// drops to `released_force_n` once the last hold is over; otherwise every foot in contact
+  /// reads 60 N.
+  bool press_follows_plan = false;
+  double released_force_n = 30.0;
 
   explicit ProbingRig(const ProbingSettings& settings = RigSettings(),
                       const ProbingGeometry& geometry = RigGeometry())
@@ -86,6 +91,14 @@ class ProbingRig {
     for (int leg = 0; leg < kNumLegs; ++leg) {
       const auto l = static_cast<std::size_t>(leg);
       in.f_WF[l] = contact_[l] ? Vector3(0.0, 0.0, 60.0) : Vector3::Zero();
+      if (press_follows_plan && contact_[l] && leg == m.support_leg && m.num_forces > 0 &&
+          t_ >= m.forces[0].t_begin) {
+        in.f_WF[l] = Vector3(0.0, 0.0, released_force_n);
+        for (int i = 0; i < m.num_forces; ++i) {
+          const mpc::ProbingForceSegment& seg = m.forces[static_cast<std::size_t>(i)];
+          if (t_ >= seg.t_begin && t_ < seg.t_end) in.f_WF[l] = seg.f_W;
+        }
+      }
       // The hip is at the base's height: 0.40 m of leg standing, more as the foot goes lower.
       in.extension_m[l] = in.base_pose[2] - feet_[l].z();
     }
