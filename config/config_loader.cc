@@ -304,6 +304,7 @@ ControllerConfig LoadControllerConfig(const std::filesystem::path& file) {
   c.probing.max_leg_extension_m = probing.GetDouble("max_leg_extension_m", Positive(1.0));
   c.probing.shift_duration_s = probing.GetDouble("shift_duration_s", Positive(10.0));
   c.probing.support_margin_m = probing.GetDouble("support_margin_m", {0.0, 0.2});
+  c.probing.trusted_load_factor = probing.GetDouble("trusted_load_factor", {0.0, 10.0});
   c.probing.swing_duration_s = probing.GetDouble("swing_duration_s", Positive(10.0));
   c.probing.around_swing_duration_s = probing.GetDouble("around_swing_duration_s", Positive(10.0));
   c.probing.around_step_height_m = probing.GetDouble("around_step_height_m", Positive(0.3));
@@ -320,6 +321,7 @@ ControllerConfig LoadControllerConfig(const std::filesystem::path& file) {
   c.probing.leg_up_lift_m = probing.GetDouble("leg_up_lift_m", Positive(0.3));
   c.probing.leg_up_duration_s = probing.GetDouble("leg_up_duration_s", Positive(10.0));
   c.probing.planning_timeout_s = probing.GetDouble("planning_timeout_s", Positive(60.0));
+  c.probing.stance_collapse_retakes = probing.GetInt("stance_collapse_retakes", 0, 10);
 
   const YamlMap estimation = root.GetMap("estimation");
   c.estimation.contact_force_threshold_n =
@@ -346,6 +348,10 @@ ControllerConfig LoadControllerConfig(const std::filesystem::path& file) {
     filter.Fail("max_dt_s", "shorter than one WBC period", FormatNumber(f.max_dt_s),
                 StrCat(">= 1 / loops.wbc_rate_hz = ", FormatNumber(wbc_period)));
   }
+
+  const YamlMap gyro = estimation.GetMap("gyro_bias");
+  c.estimation.gyro_bias.window_s = gyro.GetDouble("window_s", Positive(60.0));
+  c.estimation.gyro_bias.gain = gyro.GetDouble("gain", {0.0, 1.0});
 
   const YamlMap wbc = root.GetMap("wbc");
   c.wbc.kp_linear = wbc.GetArray<3>("kp_linear", {0.0, 1e5});

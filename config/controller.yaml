@@ -87,6 +87,16 @@ probing:
                                 # point nearest the foothold to probe), m, [0, 0.2]; the swing
                                 # starts once the estimated CoM is at least
                                 # mpc.support_polygon_margin_m inside. As balance.com_margin_m.
+  trusted_load_factor: 1.0      # ... and, as far as the triangle allows (so too while a foot
+                                # presses; the press's own force, which mostly loads the
+                                # diagonal foot, is not counted: README, "What stops the other
+                                # four"), where no stance foot carries (quasi-statically, m g
+                                # shared by the CoM's place in the triangle) more than this times
+                                # the largest normal force it held while it was probed: a
+                                # foothold is trusted with what it was shown to hold, no more
+                                # (the start's footholds: any load; where no point meets every
+                                # limit, the least overload). [0, 10], 0: no limit. Project (1:
+                                # exactly what was shown).
   swing_duration_s: 0.5         # swing to a probing foothold, s, (0, 10]: the crawl's 4 s stride
                                 # / 4 legs x half the slot.
   around_swing_duration_s: 0.4  # step to a probe-around point and back, s, (0, 10].
@@ -111,6 +121,14 @@ probing:
   leg_up_duration_s: 0.4        # time to lift it there, s, (0, 10].
   planning_timeout_s: 5.0       # longest wait for the stride TO before the walk stops, s,
                                 # (0, 60] (it takes about 0.05 s).
+  stance_collapse_retakes: 0    # a stance foot whose foothold gave way under a later load goes
+                                # back to its previous safe foothold; then it takes its turn
+                                # again (probed anew, its load then limited to what that probe
+                                # showed) up to this many times per leg and stride, after which
+                                # the walk stops. Integer [0, 10]; 0: the walk stops at once, as
+                                # the paper's RETURN_SAFE ends the walk (II-D). 0 is what the
+                                # plank evaluation in the README measured; with 1 the seeds that
+                                # stopped there walked 0-21 cm further and none crossed.
 
 estimation:
   contact_force_threshold_n: 30.0  # normal force that counts as contact, N, (0, 1000]. Paper
@@ -132,6 +150,13 @@ estimation:
     initial_velocity_sigma_mps: 0.05       # initial velocity uncertainty, m/s, (0, 10].
     max_dt_s: 0.05                         # a longer gap between samples counts as this, s,
                                            # (0, 1], >= 1 / loops.wbc_rate_hz.
+  gyro_bias:   # the gyro's constant bias, learned from the IMU's attitude (estimation/
+               # gyro_bias.h): unlearned, 5e-3 rad/s of roll-rate bias drifts the base estimate
+               # and the stored footholds about 0.5 mm/s sideways. Project values.
+    window_s: 2.0                          # the integrated rate is compared with the measured
+                                           # attitude over this, s, (0, 60].
+    gain: 0.2                              # share of each window's residual taken into the
+                                           # bias, [0, 1] (0: no learning).
 
 wbc:
   kp_linear: [1000.0, 1000.0, 1500.0]  # base position stiffness (x, y, z), N/m, each [0, 1e5].

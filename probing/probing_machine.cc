@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -24,6 +25,13 @@ void CheckPositive(double value, const char* field) {
   if (std::isfinite(value) && value > 0.0) return;
   std::ostringstream msg;
   msg << field << " = " << value << " is out of range (allowed: > 0, finite)";
+  throw std::invalid_argument(msg.str());
+}
+
+void CheckCount(int value, int max, const char* field) {
+  if (value >= 0 && value <= max) return;
+  std::ostringstream msg;
+  msg << field << " = " << value << " is out of range (allowed: 0.." << max << ")";
   throw std::invalid_argument(msg.str());
 }
 
@@ -119,16 +127,13 @@ ProbingSettings MakeProbingSettings(const config::ControllerConfig& config) {
   CheckPositive(p.leg_up_duration_s, "probing.leg_up_duration_s");
   CheckPositive(p.planning_timeout_s, "probing.planning_timeout_s");
   CheckPositive(s.gait.target_distance_m, "gait.target_distance_m");
-  if (p.alternative_footholds < 0 || p.alternative_footholds > 10) {
+  CheckCount(p.alternative_footholds, 10, "probing.alternative_footholds");
+  CheckCount(p.probe_around_points, 16, "probing.probe_around_points");
+  CheckCount(p.stance_collapse_retakes, 10, "probing.stance_collapse_retakes");
+  if (!(p.trusted_load_factor >= 0.0 && p.trusted_load_factor <= 10.0)) {
     std::ostringstream msg;
-    msg << "probing.alternative_footholds = " << p.alternative_footholds
+    msg << "probing.trusted_load_factor = " << p.trusted_load_factor
         << " is out of range (allowed: 0..10)";
-    throw std::invalid_argument(msg.str());
-  }
-  if (p.probe_around_points < 0 || p.probe_around_points > 16) {
-    std::ostringstream msg;
-    msg << "probing.probe_around_points = " << p.probe_around_points
-        << " is out of range (allowed: 0..16)";
     throw std::invalid_argument(msg.str());
   }
   return s;
@@ -157,7 +162,12 @@ void ProbingMachine::Start(const ProbingInput& in, const Vector2& direction_B) {
   sub_ = Sub::kNone;
   p_safe_ = in.p_WF;
   p_safe_prev_ = in.p_WF;
+  trusted_load_.fill(std::numeric_limits<double>::infinity());
+  trusted_load_prev_ = trusted_load_;
   collapsed_leg_ = -1;
+  retake_ = false;
+  resume_index_ = 0;
+  retakes_in_stride_.fill(0);
   p_turn_start_ = in.p_WF;
   num_reports_ = 0;
   num_events_ = 0;
@@ -169,6 +179,7 @@ void ProbingMachine::Start(const ProbingInput& in, const Vector2& direction_B) {
   ++motion_.revision;
   status_.active = true;
   status_.phase.fill(LegPhase::kStance);
+  status_.trusted_load_n = trusted_load_;
   status_.probing_leg = -1;
   status_.stop_reason = StopReason::kNone;
 }
@@ -275,6 +286,7 @@ void ProbingMachine::Step(const ProbingInput& in, const StrideResponse* response
   }
 
   status_.probing_leg = leg_;
+  status_.trusted_load_n = trusted_load_;
   status_.f_probe_W.setConstant(kNaN);
   if (leg_ >= 0 && sub_ == Sub::kPress) {
     for (int i = 0; i < motion_.num_forces; ++i) {
@@ -298,7 +310,7 @@ void ProbingMachine::BeginTurn(const ProbingInput& in) {
 }
 
 void ProbingMachine::PreOpt(const ProbingInput& in) {
-  if (turns_in_stride_ == 0) {
+  if (turns_in_stride_ == 0 && !retake_) {
     Vector6 target = StandingPose(in, in.p_WF);
     target.head<3>() += settings_.gait.target_distance_m * WalkDirectionW(target[3]);
     // Height and attitude on the surface plane at the target.
@@ -459,6 +471,10 @@ void ProbingMachine::UpdateAir(const ProbingInput& in) {
     if (phase(leg_) == LegPhase::kReturnSafe) {
       if (collapsed_leg_ >= 0 && collapsed_leg_ != leg_) {
         StartRecovery(in);
+      } else if (leg_ == collapsed_leg_ && stop_reason_ == StopReason::kStanceCollapse &&
+                 retakes_in_stride_[static_cast<std::size_t>(leg_)] <
+                     settings_.probing.stance_collapse_retakes) {
+        ResumeAfterRecovery(in);
       } else {
         Finish(in, stop_reason_);
       }
@@ -491,7 +507,8 @@ void ProbingMachine::StartPress(const ProbingInput& in) {
   if (point_ == 0) Enter(leg_, LegPhase::kProbe, in.t);
   sub_ = Sub::kPress;
   t_sub_ = in.t;
-  // The CoM towards the pressing foot, as far as the support polygon allows, while it settles.
+  // The CoM towards the pressing foot, as far as the support polygon and the other feet's trusted
+  // loads allow (should this foothold give way, they carry the robot alone), while it settles.
   motion_.base_begin = BasePoseAt(in.t);
   motion_.base_end = SupportPose(in, p_contact_, settings_.probing.probe_support_margin_m);
   motion_.t_base_begin = in.t;
@@ -504,15 +521,30 @@ void ProbingMachine::StartPress(const ProbingInput& in) {
   ++motion_.revision;
   holds_done_ = 0;
   max_displacement_ = 0.0;
+  hold_force_sum_.setZero();
+  hold_samples_ = 0;
   for (Vector3& f : applied_) f.setConstant(kNaN);
 }
 
 void ProbingMachine::UpdatePress(const ProbingInput& in) {
   const auto l = static_cast<std::size_t>(leg_);
   max_displacement_ = std::max(max_displacement_, (in.p_WF[l] - p_contact_).norm());
-  while (holds_done_ < kNumEnvelopeForces &&
-         in.t >= sequence_.segments[static_cast<std::size_t>(holds_done_)].t_end) {
-    applied_[static_cast<std::size_t>(holds_done_++)] = in.f_WF[l];
+  // What a hold applied: the estimated force averaged over the hold's second half, once the MPC's
+  // change from the previous force is over. Not the sample at the hold's end: there the MPC has
+  // already gone on to the next force, or, after the last (the heaviest), released the foot.
+  while (holds_done_ < kNumEnvelopeForces) {
+    const mpc::ProbingForceSegment& seg = sequence_.segments[static_cast<std::size_t>(holds_done_)];
+    if (in.t < seg.t_end) {
+      if (in.t >= 0.5 * (seg.t_begin + seg.t_end)) {
+        hold_force_sum_ += in.f_WF[l];
+        ++hold_samples_;
+      }
+      break;
+    }
+    applied_[static_cast<std::size_t>(holds_done_++)] =
+        hold_samples_ > 0 ? Vector3(hold_force_sum_ / static_cast<double>(hold_samples_)) : in.f_WF[l];
+    hold_force_sum_.setZero();
+    hold_samples_ = 0;
   }
   if (max_displacement_ > settings_.probing.collapse_displacement_m) {
     Report(in, ProbeVerdict::kCollapsed);
@@ -530,6 +562,12 @@ void ProbingMachine::PointDone(const ProbingInput& in) {
   motion_.probing_leg_untrusted = false;
   if (point_ == 0) {
     p_foothold_contact_ = p_contact_;
+    // What the foothold was shown to hold: the largest normal force of the holds.
+    probed_load_ = 0.0;
+    for (const Vector3& f : applied_) {
+      const double normal = f.dot(in.normal_W);
+      if (std::isfinite(normal)) probed_load_ = std::max(probed_load_, normal);
+    }
     if (n == 0) {
       LegDone(in, p_contact_);
       return;
@@ -591,14 +629,23 @@ void ProbingMachine::LegDone(const ProbingInput& in, const Vector3& p_foothold) 
   const auto l = static_cast<std::size_t>(leg_);
   p_safe_prev_[l] = p_safe_[l];
   p_safe_[l] = p_foothold;
+  trusted_load_prev_[l] = trusted_load_[l];
+  trusted_load_[l] = probed_load_;
   Enter(leg_, LegPhase::kStance, in.t);
   leg_ = -1;
   sub_ = Sub::kNone;
   ClearProbing();
+  if (retake_) {
+    // The turn the stance collapse interrupted comes next; the stride's count is unchanged.
+    retake_ = false;
+    order_index_ = resume_index_;
+    return;
+  }
   order_index_ = (order_index_ + 1) % kNumLegs;
   if (++turns_in_stride_ == kNumLegs) {
     turns_in_stride_ = 0;
     ++status_.strides;
+    retakes_in_stride_.fill(0);
   }
 }
 
@@ -611,12 +658,7 @@ void ProbingMachine::Finish(const ProbingInput& in, StopReason reason) {
   leg_ = -1;
   sub_ = Sub::kNone;
   ClearProbing();
-  // The base moves over the four feet and stands.
-  motion_.base_begin = BasePoseAt(in.t);
-  motion_.base_end = StandingPose(in, in.p_WF);
-  motion_.t_base_begin = in.t;
-  motion_.t_base_end = in.t + settings_.stop_shift_s;
-  ++motion_.revision;
+  StandOverFeet(in);
   finishing_ = true;
 }
 
@@ -661,6 +703,7 @@ void ProbingMachine::StartRecovery(const ProbingInput& in) {
   leg_ = collapsed_leg_;
   const auto l = static_cast<std::size_t>(leg_);
   p_safe_[l] = p_safe_prev_[l];  // the foothold it goes back to
+  trusted_load_[l] = trusted_load_prev_[l];
   ++return_safe_count_;
   Emit({in.t, EventKind::kReturnSafe, leg_, phase(leg_), LegPhase::kReturnSafe, StopReason::kStanceCollapse});
   Enter(leg_, LegPhase::kReturnSafe, in.t);
@@ -675,9 +718,32 @@ void ProbingMachine::StartRecovery(const ProbingInput& in) {
   motion_.t_base_begin = in.t;
   motion_.t_base_end = in.t + settings_.probing.shift_duration_s;
   motion_.support_leg = leg_;
-  motion_.sp_begin = in.t;
+  // As in MOVE: the constraint starts shortly before the lift-off, not while the CoM is still
+  // outside the triangle it is moving into (an active barrier that far out swamps the MPC).
+  motion_.sp_begin = std::max(in.t, motion_.t_base_end - settings_.support_polygon_lead_s);
   motion_.sp_end = in.t + kFarAhead_s;
   ++motion_.revision;
+}
+
+void ProbingMachine::ResumeAfterRecovery(const ProbingInput& in) {
+  const auto l = static_cast<std::size_t>(leg_);
+  ++retakes_in_stride_[l];
+  ++stance_retakes_;
+  Enter(leg_, LegPhase::kStance, in.t);
+  // The interrupted turn (its LegDone never came); during a retake, the one that retake
+  // interrupted.
+  if (!retake_) resume_index_ = order_index_;
+  for (int i = 0; i < kNumLegs; ++i) {
+    if (order_[static_cast<std::size_t>(i)] == leg_) order_index_ = i;
+  }
+  retake_ = true;
+  leg_ = -1;
+  sub_ = Sub::kNone;
+  collapsed_leg_ = -1;
+  stop_reason_ = StopReason::kNone;
+  status_.stop_reason = StopReason::kNone;
+  ClearProbing();
+  StandOverFeet(in);  // as when a walk stops; the retake's move follows
 }
 
 bool ProbingMachine::ReadyToLift(const ProbingInput& in) const {
@@ -817,11 +883,44 @@ Vector6 ProbingMachine::BasePoseAt(double t) const {
   return motion_.base_begin + s * (motion_.base_end - motion_.base_begin);
 }
 
+void ProbingMachine::StandOverFeet(const ProbingInput& in) {
+  motion_.base_begin = BasePoseAt(in.t);
+  motion_.base_end = StandingPose(in, in.p_WF);
+  motion_.t_base_begin = in.t;
+  motion_.t_base_end = in.t + settings_.stop_shift_s;
+  ++motion_.revision;
+}
+
 Vector6 ProbingMachine::SupportPose(const ProbingInput& in, const Vector3& p_near,
-                                    double margin) const {
+                                    double margin) {
   Vector6 pose = StandingPose(in, in.p_WF);
   const Vector2 com = pose.head<2>() + (YawRotation(pose[3]) * geometry_.p_BCm).head<2>();
-  const Vector2 target = model::CalcNearestPointWithMargin(OtherFeet(in.p_WF, leg_), p_near.head<2>(), margin);
+  const model::Triangle2 triangle = OtherFeet(in.p_WF, leg_);
+  Vector2 target = model::CalcNearestPointWithMargin(triangle, p_near.head<2>(), margin);
+  const double factor = settings_.probing.trusted_load_factor;
+  if (factor > 0.0 && geometry_.weight_n > 0.0) {
+    std::array<double, 3> limits{};
+    bool limited = false;
+    std::size_t k = 0;
+    for (int i = 0; i < kNumLegs; ++i) {
+      if (i == leg_) continue;
+      limits[k] = factor * trusted_load_[static_cast<std::size_t>(i)];
+      limited = limited || std::isfinite(limits[k]);
+      ++k;
+    }
+    if (limited) {
+      // Where no point meets every limit, the least overload (beyond 8 times: the margin alone).
+      Vector2 shaped;
+      const double overload = model::CalcNearestPointWithLeastOverload(
+          triangle, p_near.head<2>(), margin, geometry_.weight_n, limits, 8.0, &shaped);
+      if (overload > 1.0) {
+        ++load_limits_unmet_;
+      } else if ((shaped - target).norm() > 1e-6) {
+        ++load_limited_moves_;
+      }
+      target = shaped;
+    }
+  }
   pose.head<2>() += target - com;
   return pose;
 }

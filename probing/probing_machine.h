@@ -40,7 +40,9 @@
 /// threshold during another leg's turn (its foothold held the probe but not the load that came
 /// later) ends the walk safely too: the probing foot goes back to its latest safe foothold, then
 /// the base moves into the triangle of the other three and the foot that sank goes back to its
-/// previous safe foothold (RETURN_SAFE of that leg), then the walk stops.
+/// previous safe foothold (RETURN_SAFE of that leg); then that leg takes its turn again (up to
+/// stance_collapse_retakes times per leg and stride) and the walk goes on with the turn it
+/// interrupted, or, past that count, the walk stops.
 ///
 /// The machine's output is a MotionPlan (what the MPC is to do, which probing::ProbingWalker
 /// renders into the MPC's plan), the StrideRequest it posts, and its reports and events.
@@ -92,6 +94,7 @@ struct ProbingGeometry {
   std::array<Vector3, kNumLegs> p_BF_nominal{};  ///< feet at the nominal stance, in B, m
   Vector3 p_BCm = Vector3::Zero();               ///< nominal CoM in B, m
   double foot_radius = 0.0;                      ///< m (foot centres lie this far above ground)
+  double weight_n = 0.0;                         ///< m g, N (0: no stance load limits)
 };
 
 /// What the machine reads each step: a value, all in W from the rt loop's latest estimate.
@@ -190,6 +193,15 @@ class ProbingMachine {
   std::uint64_t alternatives_used() const { return alternatives_used_; }
   std::uint64_t probe_around_failures() const { return probe_around_failures_; }
   std::uint64_t return_safe_count() const { return return_safe_count_; }
+  /// Turns taken again after a stance foothold gave way.
+  std::uint64_t stance_retakes() const { return stance_retakes_; }
+  /// Moves into a support triangle that the stance feet's trusted loads shaped, and those where
+  /// no point of the triangle met them all (the move then aimed for the least overload).
+  std::uint64_t load_limited_moves() const { return load_limited_moves_; }
+  std::uint64_t load_limits_unmet() const { return load_limits_unmet_; }
+  /// The largest normal force each foot held when it was probed at its latest safe foothold, N
+  /// (+inf for the footholds the walk started on).
+  const std::array<double, kNumLegs>& trusted_loads() const { return trusted_load_; }
 
  private:
   enum class Sub : std::uint8_t { kNone, kShift, kAir, kPress, kLift };
@@ -216,6 +228,9 @@ class ProbingMachine {
   /// How far stance foot `i` moved since the turn began, relative to the other stance feet, m.
   double StanceFootMotion(const std::array<Vector3, kNumLegs>& p_WF, int i) const;
   void StartRecovery(const ProbingInput& in);
+  /// The leg that gave way is back on its previous safe foothold: it takes its turn again, then
+  /// the interrupted turn follows.
+  void ResumeAfterRecovery(const ProbingInput& in);
   bool ReadyToLift(const ProbingInput& in) const;
   void Report(const ProbingInput& in, ProbeVerdict verdict);
   void ClearProbing();
@@ -228,8 +243,13 @@ class ProbingMachine {
   /// The base reference now.
   Vector6 BasePoseAt(double t) const;
   /// The standing pose over the current feet moved so that the CoM lies `margin` inside the
-  /// other legs' triangle (those of leg_'s turn), at its point nearest p_near.
-  Vector6 SupportPose(const ProbingInput& in, const Vector3& p_near, double margin) const;
+  /// other legs' triangle (those of leg_'s turn), at its point nearest p_near, and where no
+  /// stance foot carries more than trusted_load_factor times what it held when probed (a leg is
+  /// about to lift or to press: either way the other three may have to carry the robot alone);
+  /// where no point at the margin meets every limit, the point that overloads the feet least.
+  Vector6 SupportPose(const ProbingInput& in, const Vector3& p_near, double margin);
+  /// The base moves over the four feet to the standing pose, over stop_shift_s.
+  void StandOverFeet(const ProbingInput& in);
   void SetAirPath(double t, const Vector3& p_from, const Vector3& p_target, double duration,
                   const mpc::SwingShape& shape, const Vector3& normal);
   void HoldAt(double t, const Vector3& p);
@@ -261,7 +281,15 @@ class ProbingMachine {
   std::array<Vector3, kNumLegs> p_ref_{};       // reference footholds of the stride
   std::array<Vector3, kNumLegs> p_safe_{};      // latest safe footholds
   std::array<Vector3, kNumLegs> p_safe_prev_{};  // the ones before them
+  // The largest normal force each foot held at its latest safe foothold when it was probed there
+  // (+inf for the footholds the walk started on), and the same for p_safe_prev_, N.
+  std::array<double, kNumLegs> trusted_load_{};
+  std::array<double, kNumLegs> trusted_load_prev_{};
+  double probed_load_ = 0.0;  // this turn's foothold: the largest normal force it held, N
   int collapsed_leg_ = -1;  // a stance foothold gave way: that leg goes back to p_safe_prev_
+  bool retake_ = false;     // this turn is a retake after a stance collapse
+  int resume_index_ = 0;    // order_index_ of the turn the stance collapse interrupted
+  std::array<int, kNumLegs> retakes_in_stride_{};
   std::array<Vector3, kNumLegs> p_turn_start_{};  // feet when the turn began (stance collapse)
   std::array<Vector3, 10> alternatives_{};
   int num_alternatives_ = 0;
@@ -276,6 +304,9 @@ class ProbingMachine {
   int holds_done_ = 0;
   double max_displacement_ = 0.0;
   std::array<Vector3, kNumEnvelopeForces> applied_{};
+  // The hold in progress: the estimated force summed over its second half (UpdatePress).
+  Vector3 hold_force_sum_ = Vector3::Zero();
+  int hold_samples_ = 0;
 
   MotionPlan motion_;
   ProbingStatus status_;
@@ -287,6 +318,9 @@ class ProbingMachine {
   std::uint64_t alternatives_used_ = 0;
   std::uint64_t probe_around_failures_ = 0;
   std::uint64_t return_safe_count_ = 0;
+  std::uint64_t stance_retakes_ = 0;
+  std::uint64_t load_limited_moves_ = 0;
+  std::uint64_t load_limits_unmet_ = 0;
 };
 
 }  // namespace surefoot::probing

@@ -7,7 +7,8 @@
 #             at /work/main in it;
 #   in it:    mounts proc, sys, dev, dev/pts and a private /dev/shm, then as root with a clean
 #             environment (env -i: what a root login has), from the clone:
-#               SUREFOOT_REQUIRE_VCAN=1 scripts/run-tests.sh    (set-up, build, all tests, hil in the VM)
+#               SUREFOOT_REQUIRE_VCAN=1 SUREFOOT_REQUIRE_MATPLOTLIB=1 scripts/run-tests.sh
+#                                                 (set-up, build, all tests, hil in the VM)
 #               scripts/run-demo.sh --duration SECONDS          (the main job, short)
 #   always:   unmounts and removes the folder, whatever happened; exits 0 only if both commands did.
 # Everything after the host-side preparation runs in a private mount and PID namespace, so that no
@@ -123,7 +124,7 @@ if [ "${1:-}" = --inside ]; then
 
   status=0
   start=$SECONDS
-  readme_command tests SUREFOOT_REQUIRE_VCAN=1 /bin/bash -c "cd $kClone && exec scripts/run-tests.sh"
+  readme_command tests SUREFOOT_REQUIRE_VCAN=1 SUREFOOT_REQUIRE_MATPLOTLIB=1 /bin/bash -c "cd $kClone && exec scripts/run-tests.sh"
   tests_status=$command_status
   tests_s=$((SECONDS - start))
   packages_s=$(sed -nE 's/^bootstrap: installed [0-9]+ packages in ([0-9]+) s$/\1/p' "$work/tests.log" | head -n 1)

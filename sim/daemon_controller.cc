@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <string>
 
 #include "model/robot_model.h"
 #include "model/support_polygon.h"
@@ -38,6 +39,25 @@ bool Probing(probing::LegPhase phase) {
 }
 
 }  // namespace
+
+daemon::WalkRequest WalkRequestOf(WalkVariant variant) {
+  daemon::WalkRequest request;
+  request.use_map = false;  // blind: the runner feeds the controller no elevation map
+  switch (variant) {
+    case WalkVariant::kBaseline:
+      request.probe = false;  // the MPC-only crawl, as surefootctl walk --no-probe
+      return request;
+    case WalkVariant::kProbeBlind:
+      request.probe = true;  // the paper's probing walk, footholds without a map
+      return request;
+    case WalkVariant::kProbeMap:
+      break;
+  }
+  throw VariantUnavailable(std::string("unavailable: --variant ") + ToString(variant) +
+                           " needs the elevation map fed to the probing walk's footholds (the "
+                           "VFA in its SEND step), which this build does not have yet (baseline "
+                           "and probe-blind run)");
+}
 
 DaemonController::DaemonController(const model::RobotModel& model,
                                    const config::RobotConfig& robot,
@@ -103,7 +123,7 @@ void DaemonController::Step(std::chrono::nanoseconds t, const hal::RobotState& s
     daemon::ValidatedCommand walk;
     walk.kind = daemon::CommandKind::kWalk;
     walk.walk.probe = walk_->probe && probe_allowed_;
-    walk.walk.use_map = walk_->use_map;
+    walk.walk.use_map = walk_->use_map;  // a probe-map run's (MakeDaemonController)
     walk.walk.direction_B = walk_->direction_B;
     Command(walk);
     walk_sent_ = true;
@@ -176,6 +196,7 @@ std::vector<std::string> DaemonController::TelemetryColumnNames() const {
     }
   }
   names.push_back("ctl_sp_margin");
+  for (int leg = 0; leg < model::kNumLegs; ++leg) names.push_back("ctl_trust_" + std::string(model::LegName(leg)));
   return names;
 }
 
@@ -222,6 +243,9 @@ void DaemonController::CalcTelemetry(double* values) const {
     margin = model::CalcSupportMargin(tri, Eigen::Vector2d(state.estimate.p_WCm[0], state.estimate.p_WCm[1]));
   }
   values[k++] = margin;
+  for (int l = 0; l < model::kNumLegs; ++l) {
+    values[k++] = probing_walk ? probing.trusted_load_n[static_cast<std::size_t>(l)] : kNaN;
+  }
 }
 
 std::string DaemonController::MetricsJson() const {
@@ -251,6 +275,9 @@ std::string DaemonController::MetricsJson() const {
   json << "    \"alternatives_used\": " << machine.alternatives_used() << ",\n";
   json << "    \"probe_around_failures\": " << machine.probe_around_failures() << ",\n";
   json << "    \"return_safe\": " << machine.return_safe_count() << ",\n";
+  json << "    \"stance_retakes\": " << machine.stance_retakes() << ",\n";
+  json << "    \"load_limited_moves\": " << machine.load_limited_moves() << ",\n";
+  json << "    \"load_limits_unmet\": " << machine.load_limits_unmet() << ",\n";
   json << "    \"strides\": " << status.strides << ",\n";
   json << "    \"stop_reason\": \"" << probing::ToString(status.stop_reason) << "\",\n";
   json << "    \"probing_time_s\": " << Number(probing_s_) << ",\n";
@@ -298,9 +325,16 @@ void DaemonController::ObserveElevationMap(const HeightGrid& grid, const Eigen::
 }
 
 std::unique_ptr<Controller> MakeDaemonController(const ControllerContext& context) {
+  std::optional<ScenarioWalk> walk = context.scenario.walk;
+  if (walk) {
+    // (Throws VariantUnavailable for a variant this build cannot run.)
+    const daemon::WalkRequest request = WalkRequestOf(context.variant);
+    walk->probe = request.probe;
+    walk->use_map = request.use_map;
+  }
   return std::make_unique<DaemonController>(context.model, context.robot, context.controller,
                                             context.gravity_mps2, daemon::DaemonConfig{},
-                                            context.scenario.walk, context.probe_allowed);
+                                            walk, /*probe_allowed=*/true);
 }
 
 }  // namespace surefoot::sim

@@ -37,6 +37,13 @@
 
 namespace surefoot::sim {
 
+/// The walk that the daemon controller commands for `variant` (its probe and use_map flags; the
+/// direction is the scenario's): the one place that maps `surefoot-sim run --variant` (resolved
+/// by ResolveWalkVariant) to the daemon's walk. Throws VariantUnavailable ("unavailable: ...")
+/// for a variant this build cannot run: probe-map, until the probing walk's SEND step adapts
+/// its footholds on the elevation map that reaches the controller (ObserveElevationMap).
+daemon::WalkRequest WalkRequestOf(WalkVariant variant);
+
 /// An identity (non-copyable).
 class DaemonController final : public Controller {
  public:
@@ -122,7 +129,8 @@ class DaemonController final : public Controller {
   std::optional<daemon::LockStepScheduler> scheduler_;
 };
 
-/// The ControllerFactory of `surefoot-sim run` (--controller daemon): a DaemonController.
+/// The ControllerFactory of `surefoot-sim run` (--controller daemon): a DaemonController that
+/// walks as WalkRequestOf(context.variant) says (and throws what it throws).
 std::unique_ptr<Controller> MakeDaemonController(const ControllerContext& context);
 
 }  // namespace surefoot::sim

@@ -14,6 +14,7 @@
 #include "model/algorithms.h"
 #include "model/support_polygon.h"
 #include "sim/elevation_map.h"
+#include "sim/eval/terrain_json.h"
 #include "sim/scenario.h"
 #include "sim/sim_config.h"
 #include "sim/simulation.h"
@@ -153,16 +154,19 @@ class BalanceRecorder {
 
 std::string UsageText() {
   return "usage: surefoot-sim run SCENARIO [--seed N] [--out DIR] [--duration S]\n"
-         "                        [--controller daemon|wbc] [--config DIR] [--telemetry-hz F]\n"
-         "                        [--truth-to-controller] [--no-probe] [--map | --blind]\n"
-         "                        [--quiet]\n"
+         "                        [--controller daemon|wbc] [--variant NAME] [--no-probe]\n"
+         "                        [--map | --blind] [--config DIR] [--telemetry-hz F]\n"
+         "                        [--truth-to-controller] [--quiet]\n"
          "       surefoot-sim vfa SCENARIO --at X,Y [--seed N] [--out FILE.json]\n"
          "       surefoot-sim run --help\n"
          "       surefoot-sim emulate --help\n"
+         "       surefoot-sim eval --help\n"
+         "       surefoot-sim plot --help\n"
          "\n"
          "Runs a scenario (config/scenarios/*.yaml) headless with a controller in lock-step\n"
          "(controller 250 Hz, physics 1 kHz), faster than real time, and writes DIR/metrics.json\n"
-         "and DIR/telemetry.csv (PlotJuggler-readable, time in the first column).\n"
+         "and DIR/telemetry.csv (PlotJuggler-readable, time in the first column), and\n"
+         "DIR/terrain.json (the terrain as built with the seed, for plots).\n"
          "\n"
          "  --seed N              terrain, sensor and solver seed (default: the scenario's)\n"
          "  --out DIR             output folder, created if missing (default out/run)\n"
@@ -177,28 +181,63 @@ std::string UsageText() {
          "                        wbc: stand-up, then the whole-body controller's stand and the\n"
          "                        scenario's foot_lifts (three-leg stance); metrics.json then has\n"
          "                        a \"balance\" record\n"
+         "  --variant NAME        the daemon controller's walk, whatever the scenario's walk.probe\n"
+         "                        says: baseline (the MPC-only crawl, as --no-probe), probe-blind\n"
+         "                        (the probing walk without the elevation map), probe-map (with\n"
+         "                        it; exit 3 where this build cannot run it); default: the\n"
+         "                        scenario's own choice\n"
          "  --config DIR          folder with robot.yaml, controller.yaml, sim.yaml (default "
          "config)\n"
          "  --telemetry-hz F      telemetry rows per simulated second, at most one per control\n"
          "                        cycle (default 50)\n"
          "  --truth-to-controller hand the controller the ground truth (debugging only)\n"
          "  --no-probe            the scenario's walk as the MPC-only baseline (walk --no-probe),\n"
-         "                        whatever its `probe` key says\n"
-         "  --map, --blind        the scenario walk map-aided (the simulated elevation map fed\n"
-         "                        to the controller) or blind, whatever its use_map says\n"
+         "                        whatever its `probe` key says (with --variant: only baseline)\n"
+         "  --map, --blind        the scenario's probing walk on the elevation map (the simulated\n"
+         "                        map fed to the controller: probe-map) or blind (probe-blind),\n"
+         "                        whatever its use_map says (with --variant: where it agrees)\n"
          "  --quiet               no progress lines on stderr\n"
          "\n"
          "Exit: 0 run ended (see metrics.json for the outcome), 1 bad scenario or config file,\n"
-         "2 bad arguments, 130 interrupted (Ctrl-C; what was recorded is written).\n"
+         "2 bad arguments, 3 the --variant is unavailable in this build, 130 interrupted (Ctrl-C;\n"
+         "what was recorded is written).\n"
          "\n"
          "vfa: the foothold adaptation of the four next footholds with the base standing at\n"
          "(X, Y) on the scenario's terrain (its elevation map, ray cast there), written as JSON\n"
          "(default out/vfa.json) for sim/plots/vfa_plot.py.\n";
 }
 
+const char* ToString(WalkVariant variant) {
+  switch (variant) {
+    case WalkVariant::kBaseline:
+      return "baseline";
+    case WalkVariant::kProbeBlind:
+      return "probe-blind";
+    case WalkVariant::kProbeMap:
+      return "probe-map";
+  }
+  return "unknown";
+}
+
+std::optional<WalkVariant> ParseWalkVariant(std::string_view name) {
+  for (WalkVariant v : {WalkVariant::kBaseline, WalkVariant::kProbeBlind, WalkVariant::kProbeMap}) {
+    if (name == ToString(v)) return v;
+  }
+  return std::nullopt;
+}
+
+WalkVariant ResolveWalkVariant(const RunOptions& options, const Scenario& scenario) {
+  if (options.variant) return *options.variant;
+  const bool probe = scenario.walk && scenario.walk->probe && !options.no_probe;
+  if (!probe) return WalkVariant::kBaseline;
+  const bool use_map = options.use_map.value_or(scenario.walk->use_map);
+  return use_map ? WalkVariant::kProbeMap : WalkVariant::kProbeBlind;
+}
+
 RunOptions ParseRunArguments(const std::vector<std::string>& args) {
   RunOptions options;
   bool have_scenario = false;
+  bool have_variant = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     std::string flag = args[i];
     std::optional<std::string> inline_value;
@@ -227,6 +266,15 @@ RunOptions ParseRunArguments(const std::vector<std::string>& args) {
       if (options.controller != "daemon" && options.controller != "wbc") {
         throw UsageError("--controller " + options.controller + ": unknown (allowed: daemon, wbc)");
       }
+    } else if (flag == "--variant") {
+      const std::string name = NeedValue(args, &i, flag, inline_value);
+      const std::optional<WalkVariant> variant = ParseWalkVariant(name);
+      if (!variant) {
+        throw UsageError("--variant " + name +
+                         ": unknown (allowed: baseline, probe-blind, probe-map)");
+      }
+      options.variant = *variant;
+      have_variant = true;
     } else if (flag == "--config") {
       options.config_dir = NeedValue(args, &i, flag, inline_value);
     } else if (flag == "--telemetry-hz") {
@@ -253,6 +301,32 @@ RunOptions ParseRunArguments(const std::vector<std::string>& args) {
     }
   }
   if (!have_scenario) throw UsageError("run needs a SCENARIO file");
+  if (options.variant && options.no_probe && *options.variant != WalkVariant::kBaseline) {
+    throw UsageError(std::string("--no-probe and --variant ") + ToString(*options.variant) +
+                     " contradict each other: --no-probe is the baseline (--variant baseline)");
+  }
+  if (options.use_map) {
+    const char* flag = *options.use_map ? "--map" : "--blind";
+    // --map is probe-map; --blind agrees with the two walks without the map.
+    const bool map_variant = options.variant && *options.variant == WalkVariant::kProbeMap;
+    if (options.variant && *options.use_map != map_variant) {
+      throw UsageError(std::string(flag) + " and --variant " + ToString(*options.variant) +
+                       " contradict each other: --map is the probing walk on the elevation map "
+                       "(--variant probe-map), --blind any other");
+    }
+    if (*options.use_map && options.no_probe) {
+      throw UsageError("--map and --no-probe contradict each other: the MPC-only baseline reads no "
+                       "elevation map (--map is the probing walk on it, probe-map)");
+    }
+    if (options.controller != "daemon") {
+      throw UsageError(std::string(flag) + " selects the daemon controller's walk; --controller " +
+                       options.controller + " has none");
+    }
+  }
+  if (have_variant && options.controller != "daemon") {
+    throw UsageError("--variant selects the daemon controller's walk; --controller " +
+                     options.controller + " has none");
+  }
   return options;
 }
 
@@ -278,6 +352,7 @@ void WriteMetricsJson(const RunMetrics& m, const std::filesystem::path& path) {
   json << "  \"scenario\": " << JsonString(m.scenario) << ",\n";
   json << "  \"seed\": " << m.seed << ",\n";
   json << "  \"controller\": " << JsonString(m.controller) << ",\n";
+  json << "  \"variant\": " << (m.variant.empty() ? "null" : JsonString(m.variant)) << ",\n";
   json << "  \"outcome\": " << JsonString(ToString(m.outcome)) << ",\n";
   json << "  \"time_s\": " << JsonNumber(m.time_s) << ",\n";
   json << "  \"duration_s\": " << JsonNumber(m.duration_s) << ",\n";
@@ -285,6 +360,7 @@ void WriteMetricsJson(const RunMetrics& m, const std::filesystem::path& path) {
   json << "  \"real_time_factor\": "
        << JsonNumber(m.wall_time_s > 0.0 ? m.time_s / m.wall_time_s : 0.0) << ",\n";
   json << "  \"start_x_m\": " << JsonNumber(m.start_x_m) << ",\n";
+  json << "  \"start_y_m\": " << JsonNumber(m.start_y_m) << ",\n";
   json << "  \"final_x_m\": " << JsonNumber(m.final_x_m) << ",\n";
   json << "  \"distance_m\": " << JsonNumber(m.distance_m) << ",\n";
   json << "  \"course_length_m\": " << JsonNumber(m.course_length_m) << ",\n";
@@ -403,24 +479,24 @@ RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_
   metrics.scenario = scenario.name;
   metrics.seed = options.seed.value_or(scenario.default_seed);
   metrics.controller = options.controller;
+  const WalkVariant variant = ResolveWalkVariant(options, scenario);
+  if (options.controller == "daemon") metrics.variant = ToString(variant);
   metrics.duration_s =
       options.duration_s.value_or(std::chrono::duration<double>(scenario.duration).count());
   metrics.course_length_m = scenario.course_length;
 
   const model::Vector12 q_stance(robot_config.nominal_stance.data());
   Simulation sim(model, config, scenario.terrain, scenario.start, q_stance, metrics.seed);
-  // --map / --blind decide over the scenario's walk; a map-aided walk is fed the ray caster's map.
-  Scenario run_scenario = scenario;
-  if (run_scenario.walk && options.use_map) run_scenario.walk->use_map = *options.use_map;
-  const bool use_map = run_scenario.walk && run_scenario.walk->use_map;
+  // The probing walk on the map (probe-map: --variant, --map or the scenario's walk.use_map) is
+  // fed the ray caster's map; the others are fed none.
   std::optional<ElevationMapper> mapper;
-  if (use_map) {
+  if (options.controller == "daemon" && variant == WalkVariant::kProbeMap) {
     mapper.emplace(sim.terrain(), scenario.elevation_map, ElevationMapSeed(metrics.seed));
   }
   const std::unique_ptr<Controller> made =
       make_controller(ControllerContext{model, robot_config, controller_config,
-                                        config.world.gravity_mps2, options.controller,
-                                        run_scenario, !options.no_probe});
+                                        config.world.gravity_mps2, options.controller, scenario,
+                                        variant});
   Controller& controller = *made;
 
   // Lock-step: a whole number of physics steps per control cycle.
@@ -456,8 +532,10 @@ RunMetrics RunScenario(const RunOptions& options, const ControllerFactory& make_
   TelemetryWriter telemetry(options.out_dir / "telemetry.csv", controller_columns);
   const RobotSim& robot = sim.robot();
   const Terrain& terrain = sim.terrain();
+  WriteTerrainJson(terrain, metrics.scenario, metrics.seed, options.out_dir / "terrain.json");
   TerrainTruth terrain_truth;
   metrics.start_x_m = robot.truth().X_WB.translation().x();
+  metrics.start_y_m = robot.truth().X_WB.translation().y();
   metrics.min_base_height_m = std::numeric_limits<double>::infinity();
   std::array<bool, model::kNumLegs> trapped{};
   RunJudge judge(config.evaluation, robot.total_mass() * config.world.gravity_mps2);
@@ -627,6 +705,9 @@ int RunCommandLine(const std::vector<std::string>& args, const ControllerFactory
   RunMetrics metrics;
   try {
     metrics = RunScenario(options, make_controller, stop, progress);
+  } catch (const VariantUnavailable& error) {
+    err << "surefoot-sim run: " << error.what() << "\n";
+    return 3;
   } catch (const std::exception& error) {
     err << "surefoot-sim: " << error.what() << "\n";
     return 1;

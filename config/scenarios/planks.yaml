@@ -87,6 +87,8 @@ walk:                        # optional: the operator's walk for the daemon cont
   start: 3.0                 # s of simulated time (later if the robot is not standing yet). [0, duration)
   direction: [1.0, 0.0]      # in the base heading frame, x forward; each in [-1, 1], norm >= 0.1
   probe: true                # optional, default true: the paper's probing walk; false (or
-                             # surefoot-sim run --no-probe): the MPC-only baseline
-  use_map: false             # blind (as --blind); true: the elevation map is fed to the controller
-                             # and the VFA adapts the footholds (--map). true or false; default false
+                             # surefoot-sim run --no-probe): the MPC-only baseline; run --variant
+                             # (each run of a suite has one) decides instead where given
+  use_map: false             # optional, default false: the probing walk blind; true (or
+                             # surefoot-sim run --map): on the elevation map (the probe-map
+                             # variant). true or false; --blind, --variant decide instead

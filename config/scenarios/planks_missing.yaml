@@ -82,12 +82,15 @@ terrain:
     length_after: 1.2        # m along x after it. [0, 10]
     width: 0.8               # m along y, centred. [0.1, 10]
 
-walk:                        # optional: the operator's walk for the daemon controller, as
-                             # `surefootctl walk --no-probe --map --dir X,Y` (today the MPC-only
-                             # crawl: the probing state machine, whose SEND step calls the VFA,
-                             # comes next)
+walk:                        # optional: the operator's walk for the daemon controller (as
+                             # surefootctl walk --dir X,Y); the evaluation suites cross the course
+                             # with it
   start: 3.0                 # s of simulated time (later if the robot is not standing yet). [0, duration)
   direction: [1.0, 0.0]      # in the base heading frame, x forward; each in [-1, 1], norm >= 0.1
-  use_map: true              # map-aided: the elevation map is fed to the controller and the VFA
-                             # adapts the footholds (surefoot-sim run --blind for the comparison).
-                             # true or false; default false
+  probe: true                # optional, default true: the paper's probing walk; false (or
+                             # surefoot-sim run --no-probe): the MPC-only baseline; run --variant
+                             # (each run of a suite has one) decides instead where given
+  use_map: false             # optional, default false: the probing walk blind; true (or
+                             # surefoot-sim run --map): on the elevation map, which shows the
+                             # holes to the foothold adaptation (the probe-map variant). true or
+                             # false; --blind, --variant decide instead

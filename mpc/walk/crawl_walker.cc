@@ -41,6 +41,7 @@ void Validate(const config::GaitConfig& g, const CrawlWalkerSettings& s) {
   CheckRange("CrawlWalkerSettings.com_margin_m", s.com_margin_m, 0.0, 0.2, false);
   CheckRange("CrawlWalkerSettings.first_leg", s.first_leg, 0.0, 3.0, false);
   CheckRange("CrawlWalkerSettings.stop_shift_s", s.stop_shift_s, 0.0, 10.0, true);
+  CheckRange("CrawlWalkerSettings.stop_tolerance_m", s.stop_tolerance_m, 0.0, 0.2, true);
   CheckRange("CrawlWalkerSettings.support_polygon_lead_s", s.support_polygon_lead_s, 0.0, 10.0,
              false);
 }
@@ -61,6 +62,7 @@ CrawlWalker::CrawlWalker(const CentroidalModel& model, const config::MpcConfig& 
       solver_(problem_, mpc, MakeSqpSettings(mpc)),
       horizon_s_(mpc.horizon_s) {
   Validate(gait_, settings_);
+  step_m_ = gait_.target_distance_m;
   const model::Vector12 q = model::NominalStanceJoints();
   for (int leg = 0; leg < kNumFeet; ++leg) {
     Matrix3 J;
@@ -100,10 +102,14 @@ void CrawlWalker::Reset(double t, const StateVector& x0, bool walk) {
 
 void CrawlWalker::Stand(double t, const StateVector& x0) { Reset(t, x0, false); }
 
-void CrawlWalker::Walk(double t, const StateVector& x0, const Eigen::Vector2d& direction_B) {
+void CrawlWalker::Walk(double t, const StateVector& x0, const Eigen::Vector2d& direction_B,
+                       double speed_mps) {
   if (!direction_B.allFinite()) return;
   const double norm = direction_B.norm();
   direction_B_ = norm > 1e-9 ? Eigen::Vector2d(direction_B / norm) : Eigen::Vector2d::Zero();
+  if (speed_mps > 0.0) {  // NaN and non-positive speeds fail this
+    step_m_ = std::min(gait_.target_distance_m, speed_mps * gait_.stride_duration_s);
+  }
   // A walk whose plan has run out (a stop that finished, or Steps that ceased) starts afresh.
   if (walking_ && t >= planned_end_) walking_ = false;
   if (walking_ && stop_requested_) {
@@ -149,7 +155,7 @@ bool CrawlWalker::PlanStride() {
   const Vector6 start = StandingPose(planned_feet_);
   Vector6 target = start;
   const Eigen::Matrix2d R2 = YawRotation2(yaw_);
-  target.head<2>() += gait_.target_distance_m * (R2 * direction_B_);
+  target.head<2>() += step_m_ * (R2 * direction_B_);
   const Matrix3 R = CalcRotationFromZyx(target.segment<3>(3));
   const std::array<int, 4> order = CrawlLegOrder(settings_.first_leg);
   const double slot = gait_.stride_duration_s / 4.0;
@@ -233,7 +239,10 @@ void CrawlWalker::ApplyStop(double t) {
     --num_waypoints_;
   }
   AddWaypoint(t_end, pose_end);
-  AddWaypoint(t_end + settings_.stop_shift_s, StandingPose(feet));
+  const Vector6 standing = StandingPose(feet);
+  AddWaypoint(t_end + settings_.stop_shift_s, standing);
+  t_stand_ = t_end + settings_.stop_shift_s;
+  stand_xy_ = standing.head<2>();
   planned_feet_ = feet;
   planned_end_ = t_end;
   stopping_ = true;
@@ -310,15 +319,19 @@ void CrawlWalker::Publish(double t, SqpStatus status) {
   solution_.plan = problem_.plan;
   solution_.policy = solver_.policy();
   solution_.t_solved = t;
+  solution_.finished = !walking_;
   ++solution_.sequence;
 }
 
 SqpStatus CrawlWalker::Step(double t, const StateVector& x0) {
   DropPast(t);
   if (stop_requested_) ApplyStop(t);
-  if (stopping_ && num_swings_ == 0) {
-    walking_ = false;
-    stopping_ = false;
+  if (stopping_ && num_swings_ == 0 && t >= t_stand_) {
+    const bool there = (x0.segment<2>(idx::kBasePosition) - stand_xy_).norm() <= settings_.stop_tolerance_m;
+    if (there || t >= t_stand_ + settings_.stop_shift_s) {
+      walking_ = false;
+      stopping_ = false;
+    }
   }
   if (walking_ && !stopping_) {
     const double slot = gait_.stride_duration_s / 4.0;

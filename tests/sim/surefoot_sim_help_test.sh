@@ -22,6 +22,16 @@ done
 [ $status -eq 0 ] || fail "emulate --help: exit $status, stderr: $(cat "$tmp/err")"
 grep -q "usage: surefoot-sim emulate --can" "$tmp/out" || fail "emulate --help: no usage on stdout"
 
+for args in "eval --help" "eval config/suites/smoke.yaml --help"; do
+  # shellcheck disable=SC2086
+  "$program" $args >"$tmp/out" 2>"$tmp/err"; status=$?
+  [ $status -eq 0 ] || fail "$args: exit $status, stderr: $(cat "$tmp/err")"
+  grep -q "usage: surefoot-sim eval SUITE" "$tmp/out" || fail "$args: no usage on stdout"
+done
+"$program" plot --help >"$tmp/out" 2>"$tmp/err"; status=$?
+[ $status -eq 0 ] || fail "plot --help: exit $status, stderr: $(cat "$tmp/err")"
+grep -q "usage: surefoot-sim plot RUN_DIR" "$tmp/out" || fail "plot --help: no usage on stdout"
+
 "$program" run config/scenarios/flat.yaml --bogus >"$tmp/out" 2>"$tmp/err"; status=$?
 [ $status -eq 2 ] || fail "unknown option: exit $status, expected 2"
 grep -q "unknown option --bogus" "$tmp/err" || fail "unknown option: message was: $(cat "$tmp/err")"
