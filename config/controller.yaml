@@ -110,9 +110,14 @@ probing:
                                 # legs' triangle, at its point nearest the probing foot, m,
                                 # [mpc.support_polygon_margin_m, 0.2]. Paper II-C: to press hard
                                 # the base should move towards the foot, as far as the support
-                                # polygon allows; with the CoM 5 cm inside, the crawl's geometry
-                                # lets a front foot press only about 80 N of its 110-120 N
-                                # envelope (measured on rigid ground). Project.
+                                # polygon allows (1 cm more than the MPC's own margin). It also
+                                # sets the diagonal foot's share of the weight while the press
+                                # adds its force to that foot: margin / (the diagonal's distance
+                                # to the opposite edge, ~0.24 m), ~26 N at 3 cm, ~44 N at 5 cm.
+                                # (It was chosen when the probe reports read each hold at its
+                                # end and showed a front foot pressing 80 N of 110-120; read over
+                                # the holds, 92-100 % of the heaviest at 3 cm and at 5 cm alike,
+                                # 50 s on flat ground.) Project.
   leg_up_lift_m: 0.12           # LEG_UP: the foot is held this far above its nominal stance
                                 # point below the hip, m, (0, 0.3]. Paper II-D step 5.
   leg_up_duration_s: 0.4        # time to lift it there, s, (0, 10].
