@@ -50,13 +50,14 @@ std::string DescribeState(const DaemonState& state) {
 
 Daemon::Daemon(hal::Hardware& hardware, const config::RobotConfig& robot,
                const config::ControllerConfig& controller, const DaemonConfig& config,
-               const StandTorques& feed_forward, CommandQueue* commands)
+               const StandTorques& feed_forward, CommandQueue* commands, MapSource* maps)
     : hardware_(hardware),
       config_(config),
       periods_(PeriodsOf(controller.loops, config)),
       cycle_(robot, controller, config, feed_forward),
       locomotion_(cycle_.model(), robot, controller),
-      stride_planner_(locomotion_.stride_planning(), locomotion_.centroidal_model(), controller),
+      stride_planner_(locomotion_.stride_planning(), locomotion_.centroidal_model(), controller,
+                      maps),
       sequencer_(config.stand_on_start, commands) {
   cycle_.AttachLocomotion(&locomotion_);
 }

@@ -31,11 +31,13 @@ class Daemon {
  public:
   /// Validates the configuration (no I/O); throws std::invalid_argument as RtCycle does.
   /// `feed_forward` as for RtCycle. `commands` (may be null; must outlive the daemon): the DDS
-  /// bridge's validated commands, carried out by the Sequencer on the supervisor thread.
+  /// bridge's validated commands, carried out by the Sequencer on the supervisor thread. `maps`
+  /// (may be null; must outlive the daemon): the elevation maps of map-aided walks, read by the
+  /// planner thread's VFA (StridePlannerComponent).
   Daemon(hal::Hardware& hardware, const config::RobotConfig& robot,
          const config::ControllerConfig& controller, const DaemonConfig& config,
          const StandTorques& feed_forward = {},
-         CommandQueue* commands = nullptr);
+         CommandQueue* commands = nullptr, MapSource* maps = nullptr);
   Daemon(const Daemon&) = delete;
   Daemon& operator=(const Daemon&) = delete;
   /// Shuts down if still running.

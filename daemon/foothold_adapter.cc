@@ -1,8 +1,13 @@
 #include "daemon/foothold_adapter.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 #include <string>
+
+#include <Eigen/Geometry>
+
+#include "mpc/ocp/centroidal_model.h"
 
 namespace surefoot::daemon {
 
@@ -88,6 +93,36 @@ terrain::AdaptStatus FootholdAdapter::Adapt(std::span<const terrain::FootholdQue
   }
   status_ = overall;
   return overall;
+}
+
+terrain::AdaptStatus FootholdAdapter::AdaptPlan(bool use_map, std::chrono::nanoseconds now,
+                                                mpc::Plan* plan) {
+  const mpc::ModeSchedule& schedule = plan->schedule;
+  stride_swings_ = std::min(schedule.num_swings(), kMaxStrideSwings);
+  for (int sw = 0; sw < stride_swings_; ++sw) {
+    const mpc::SwingPhase& swing = schedule.swing(sw);
+    terrain::FootholdQuery& q = stride_queries_[static_cast<std::size_t>(sw)];
+    q.leg = swing.leg;
+    q.p_ref_W = plan->touchdowns[static_cast<std::size_t>(sw)].p_WF;
+    q.p_liftoff_W = plan->FindSwingStart(sw);
+    // The base where the plan has it at the touch-down: linear from base_begin to base_end.
+    const double span = plan->t_base_end - plan->t_base_begin;
+    const double s =
+        span > 0.0 ? std::clamp((swing.t_touchdown - plan->t_base_begin) / span, 0.0, 1.0) : 1.0;
+    const mpc::Vector6 pose = plan->base_begin + s * (plan->base_end - plan->base_begin);
+    q.X_WB_touchdown = Eigen::Isometry3d::Identity();
+    q.X_WB_touchdown.translation() = pose.head<3>();
+    q.X_WB_touchdown.linear() = mpc::CalcRotationFromZyx(pose.tail<3>());
+  }
+  const auto n = static_cast<std::size_t>(stride_swings_);
+  const terrain::AdaptStatus status =
+      Adapt(std::span<const terrain::FootholdQuery>(stride_queries_.data(), n), use_map, now,
+            std::span<terrain::FootholdAdaptation>(stride_out_.data(), n));
+  for (std::size_t k = 0; k < n; ++k) {
+    if (stride_out_[k].status != terrain::AdaptStatus::kAdapted) continue;
+    ApplyToTouchdown(stride_out_[k], &plan->touchdowns[k]);
+  }
+  return status;
 }
 
 }  // namespace surefoot::daemon

@@ -5,6 +5,9 @@
 /// terrain::Adapt (terrain/vfa.h), and each result copied into the stride's touch-down target
 /// (mpc::TouchdownTarget: the foothold, the surface normal and the foot-placement half-spaces
 /// A p + b >= 0 that the TO and the MPC take with the paper's barrier, mpc.foot_placement).
+/// SEND's request goes to the planner thread, which calls AdaptPlan on the stride plan made from
+/// it just before the TO solves it (daemon::StridePlannerComponent): the VFA's half a
+/// millisecond stays off the mpc thread, and the map's reader is that one thread.
 ///
 /// Blind walks (WalkRequest::use_map false) and a VFA disabled in the configuration adapt nothing:
 /// the references stand and no region is set. With the VFA on but no map, or a map too old, the
@@ -38,8 +41,8 @@ terrain::VfaSettings MakeVfaSettings(const config::ControllerConfig& config,
 void ApplyToTouchdown(const terrain::FootholdAdaptation& adaptation, mpc::TouchdownTarget* target);
 
 /// The adapter: an identity (non-copyable). It is the reader of `maps`: call it from one thread
-/// only (the one that runs SEND). Adapt allocates nothing and takes no lock; it calls `log` (a
-/// line for people, not real-time) only when the overall status changes.
+/// only (the planner thread, which adapts SEND's requests). Adapt allocates nothing and takes no
+/// lock; it calls `log` (a line for people, not real-time) only when the overall status changes.
 class FootholdAdapter {
  public:
   using Log = std::function<void(std::string_view line)>;
@@ -57,6 +60,22 @@ class FootholdAdapter {
                              std::chrono::nanoseconds now,
                              std::span<terrain::FootholdAdaptation> out);
 
+  /// A stride's swings: the probing leg and the three after it.
+  static constexpr int kMaxStrideSwings = 4;
+
+  /// The VFA on a stride plan (probing::MakeStridePlan's): one query per swing (its leg, its
+  /// touch-down target as the reference, where it lifts off, the plan's base pose at its
+  /// touch-down), adapted as Adapt does at controller time `now`; each adapted result copied
+  /// into the swing's target (ApplyToTouchdown); the others, and every one of a blind walk, leave
+  /// the target as it was (the reference, the whole plane). The adaptation of swing k is
+  /// stride_adaptation(k) until the next call. At most kMaxStrideSwings swings are adapted.
+  /// Allocation-free once the status holds (the log line allocates when it changes).
+  terrain::AdaptStatus AdaptPlan(bool use_map, std::chrono::nanoseconds now, mpc::Plan* plan);
+  int stride_swings() const { return stride_swings_; }
+  const terrain::FootholdAdaptation& stride_adaptation(int k) const {
+    return stride_out_[static_cast<std::size_t>(k)];
+  }
+
   /// The overall status of the last Adapt: kAdapted if every query was adapted, else the
   /// reason of the first query that was not.
   terrain::AdaptStatus status() const { return status_; }
@@ -72,6 +91,9 @@ class FootholdAdapter {
   terrain::AdaptStatus status_ = terrain::AdaptStatus::kAdapted;
   bool reported_ = false;
   std::array<std::uint64_t, 7> counts_{};
+  std::array<terrain::FootholdQuery, kMaxStrideSwings> stride_queries_{};
+  std::array<terrain::FootholdAdaptation, kMaxStrideSwings> stride_out_{};
+  int stride_swings_ = 0;
 };
 
 }  // namespace surefoot::daemon

@@ -1,6 +1,7 @@
 #include "daemon/locomotion.h"
 
 #include <chrono>
+#include <utility>
 
 #include "wbc/policy_reference.h"
 
@@ -138,6 +139,7 @@ void Locomotion::StepProbing(const DaemonState& state, const mpc::StateVector& x
   if (prober_.request().id != 0 && prober_.request().id != sent_stride_request_) {
     sent_stride_request_ = prober_.request().id;
     planning_.requests.back() = prober_.request();
+    planning_.requests.back().use_map = state.walk.use_map;  // the planner's VFA reads it
     planning_.requests.Publish();
   }
   const probing::ProbingMachine& machine = prober_.machine();
@@ -178,15 +180,24 @@ const probing::ProbingStatus& Locomotion::FetchProbingStatus() noexcept {
 
 StridePlannerComponent::StridePlannerComponent(StridePlanning& planning,
                                                const mpc::CentroidalModel& model,
-                                               const config::ControllerConfig& controller)
-    : planning_(planning), planner_(model, controller.mpc, controller.gait) {}
+                                               const config::ControllerConfig& controller,
+                                               MapSource* maps, FootholdAdapter::Log log)
+    : planning_(planning),
+      planner_(model, controller.mpc, controller.gait),
+      adapter_(MakeVfaSettings(controller, model.robot()), maps, std::move(log)),
+      adapt_([this](const probing::StrideRequest& request, mpc::Plan* plan) {
+        // The map's age is taken at the request's state time (the controller's clock).
+        const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+            std::chrono::duration<double>(request.t0));
+        adapter_.AdaptPlan(request.use_map, now, plan);
+      }) {}
 
 bool StridePlannerComponent::RunPending() {
   planning_.requests.Fetch();
   const probing::StrideRequest& request = planning_.requests.latest();
   if (request.id == 0 || request.id == solved_) return false;
   solved_ = request.id;
-  planner_.Solve(request, &planning_.responses.back());
+  planner_.Solve(request, &planning_.responses.back(), adapt_);
   last_job_s_ = planning_.responses.back().solve_time_s;
   last_job_cpu_s_ = planning_.responses.back().solve_cpu_s;
   last_job_iterations_ = planning_.responses.back().iterations;

@@ -22,6 +22,8 @@
 #include "config/robot_config.h"
 #include "daemon/components.h"
 #include "daemon/daemon_state.h"
+#include "daemon/foothold_adapter.h"
+#include "daemon/map_source.h"
 #include "daemon/spsc_queue.h"
 #include "daemon/wait_free.h"
 #include "estimation/estimator.h"
@@ -125,14 +127,23 @@ class Locomotion final : public PlanningComponent {
 };
 
 /// The planner thread's work: the stride TO (probing::StridePlanner) on the newest request of a
-/// Locomotion's StridePlanning. An identity; not real-time (Ipopt allocates).
+/// Locomotion's StridePlanning, its touch-downs first adapted by the VFA on the latest elevation
+/// map where the request's walk is map-aided (FootholdAdapter::AdaptPlan; a blind walk's plan is
+/// left as it is). An identity; not real-time (Ipopt allocates).
 class StridePlannerComponent final : public BackgroundComponent {
  public:
-  /// Throws std::invalid_argument naming the field for a bad configuration.
+  /// `maps` (may be null: no map source, every map-aided stride is planned on the whole plane
+  /// and the adapter says so once): the elevation maps, read only by this component's thread;
+  /// it must outlive the component. `log`: the adapter's lines (FootholdAdapter's default:
+  /// stderr). Throws std::invalid_argument naming the field for a bad configuration.
   StridePlannerComponent(StridePlanning& planning, const mpc::CentroidalModel& model,
-                         const config::ControllerConfig& controller);
+                         const config::ControllerConfig& controller, MapSource* maps = nullptr,
+                         FootholdAdapter::Log log = {});
   bool RunPending() override;
   void Publish() override;
+  /// The VFA as this thread runs it (its counts and last status; read once the thread is idle,
+  /// or in lock-step).
+  const FootholdAdapter& foothold_adapter() const { return adapter_; }
   double last_job_s() const override { return last_job_s_; }
   /// CPU time and Ipopt iterations of the last job.
   double last_job_cpu_s() const { return last_job_cpu_s_; }
@@ -143,6 +154,8 @@ class StridePlannerComponent final : public BackgroundComponent {
  private:
   StridePlanning& planning_;
   probing::StridePlanner planner_;
+  FootholdAdapter adapter_;
+  probing::StridePlanner::PlanAdapter adapt_;  // calls adapter_.AdaptPlan
   std::uint64_t solved_ = 0;  // id of the last request solved
   bool fresh_ = false;
   double last_job_s_ = 0.0;

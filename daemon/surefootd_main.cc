@@ -154,11 +154,12 @@ int Main(int argc, char** argv) {
       CalcStandingGravityTorques(model, robot.nominal_stance, gravity),
       CalcStandingGravityTorques(model, options.daemon.sit_pose, gravity)};
   CommandQueue commands;
-  Daemon daemon(*hardware, robot, controller, options.daemon, feed_forward, &commands);
   // The elevation maps of map-aided walks (--map-source): written by the simulated world's ray
-  // caster on the rt thread, or by the DDS map intake on the bridge's thread; read by the
-  // probing state machine's SEND step (the VFA).
+  // caster on the rt thread, or by the DDS map intake on the bridge's thread; read by the VFA on
+  // the planner thread, which adapts the probing state machine's SEND requests.
   const auto maps = std::make_unique<MapSource>();
+  Daemon daemon(*hardware, robot, controller, options.daemon, feed_forward, &commands,
+                maps.get());
   std::unique_ptr<sim::SimMapFeed> sim_maps;
   std::unique_ptr<MapIntake> map_intake;
   if (options.map_source == "sim") {
@@ -166,10 +167,11 @@ int Main(int argc, char** argv) {
     sim_maps = std::make_unique<sim::SimMapFeed>(
         sim->simulation, sim->scenario.elevation_map,
         sim::ElevationMapSeed(sim->scenario.default_seed), controller.terrain.map.frame, *maps,
-        [&daemon](Eigen::Isometry3d* X_WB) {
+        [&daemon](Eigen::Isometry3d* X_WB, std::chrono::nanoseconds* now) {
           DaemonState state;
           daemon.scheduler().ReadState(&state);
           if (!state.estimate.valid) return false;
+          *now = state.time;
           const auto& p = state.estimate.p_WB;
           const auto& q = state.estimate.quaternion_WB;
           X_WB->translation() = Eigen::Vector3d(p[0], p[1], p[2]);

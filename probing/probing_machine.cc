@@ -355,6 +355,12 @@ void ProbingMachine::TakeResponse(const ProbingInput& in, const StrideResponse* 
   response_ = *response;
   const mpc::GrfEnvelope& envelope = response_.result.envelope;
   p_probe_ = envelope.p_WF;  // the TO's touch-down (blind: the reference; with the VFA: adapted)
+  const mpc::TouchdownTarget& target = response_.targets[static_cast<std::size_t>(leg_)];
+  if (target.has_region && (target.region.A * p_probe_ + target.region.b).minCoeff() < 0.0) {
+    // The TO's relaxed barrier let its touch-down leave the safe region: the VFA's own foothold,
+    // which lies inside it, is probed instead.
+    p_probe_ = target.p_WF;
+  }
   status_.envelope_min_W = envelope.f_min_W();
   status_.envelope_max_W = envelope.f_max_W();
   if (attempt_ == 0) {
@@ -401,7 +407,8 @@ void ProbingMachine::SetAirPath(double t, const Vector3& p_from, const Vector3& 
   motion_.num_air = 0;
   auto add = [this, t](double t0, double t1, const Vector3& a, const Vector3& b,
                        const mpc::SwingShape& sh) {
-    motion_.air[static_cast<std::size_t>(motion_.num_air++)] = AirSegment{t0, t1, a, b, sh, t0 > t};
+    motion_.air[static_cast<std::size_t>(motion_.num_air++)] =
+        AirSegment{t0, t1, a, b, sh, t0 > t, /*has_region=*/false, {}};
   };
   add(t, t + duration, p_from, p_aim, shape);
   double t_deep = t + duration;
@@ -420,7 +427,7 @@ void ProbingMachine::SetAirPath(double t, const Vector3& p_from, const Vector3& 
 void ProbingMachine::HoldAt(double t, const Vector3& p) {
   motion_.air_leg = leg_;
   motion_.num_air = 1;
-  motion_.air[0] = {t, t + kFarAhead_s, p, p, mpc::SwingShape{0.0, 0.0, 0.0}, false};
+  motion_.air[0] = {t, t + kFarAhead_s, p, p, mpc::SwingShape{0.0, 0.0, 0.0}, false, false, {}};
   ++motion_.revision;
 }
 
@@ -446,6 +453,15 @@ void ProbingMachine::LiftOff(const ProbingInput& in, const Vector3& p_target, Le
   motion_.num_forces = 0;
   motion_.probing_leg_untrusted = false;
   SetAirPath(in.t, p_from, p_target, duration, shape, in.normal_W);
+  // The way to the probing foothold carries its safe region (the VFA's; none when blind).
+  const mpc::TouchdownTarget& target = response_.targets[l];
+  if (phase == LegPhase::kDetectContact && target.has_region) {
+    for (int i = 0; i < motion_.num_air; ++i) {
+      AirSegment& seg = motion_.air[static_cast<std::size_t>(i)];
+      seg.has_region = true;
+      seg.region = target.region;
+    }
+  }
 }
 
 void ProbingMachine::UpdateAir(const ProbingInput& in) {
@@ -612,8 +628,10 @@ void ProbingMachine::StartLegUp(const ProbingInput& in) {
   motion_.num_air = 2;
   const double t_up = in.t + settings_.probing.leg_up_duration_s;
   motion_.air[0] = {in.t, t_up, p_from, p_up,
-                    mpc::SwingShape{0.0, settings_.gait.liftoff_velocity_mps, 0.0}, false};
-  motion_.air[1] = {t_up, in.t + kFarAhead_s, p_up, p_up, mpc::SwingShape{0.0, 0.0, 0.0}, false};
+                    mpc::SwingShape{0.0, settings_.gait.liftoff_velocity_mps, 0.0}, false, false,
+                    {}};
+  motion_.air[1] = {t_up, in.t + kFarAhead_s, p_up, p_up, mpc::SwingShape{0.0, 0.0, 0.0}, false,
+                    false, {}};
   ++motion_.revision;
 }
 

@@ -9,9 +9,11 @@
 ///                  stride), its height, roll and pitch on the local surface plane; the reference
 ///                  footholds at the nominal stance under it.
 ///   SEND           a StrideRequest for the TO (L first, then the three after it); the machine
-///                  does not wait for it: the planner thread answers.
+///                  does not wait for it: the planner thread answers, on a map-aided walk after
+///                  adapting the references with the VFA (probing/stride_planner.h).
 ///   OPT            holds the stance until the response arrives (planning_timeout_s at most). Out
-///                  come the probing foothold (the TO's touch-down of L) and L's GRF envelope; on
+///                  come the probing foothold (the TO's touch-down of L; the VFA's foothold where
+///                  the TO's left L's safe region) and L's GRF envelope; on
 ///                  the first attempt the alternatives are laid alternative_spacing_m apart ahead
 ///                  of the probing point.
 ///   MOVE           the base into the support triangle of the other three feet (support_margin_m
@@ -121,6 +123,11 @@ struct AirSegment {
   /// Contact ends this stretch at once (a descent looking for the ground); otherwise contact
   /// counts only near its end, as for any swing (wbc::TrackingReferenceSettings).
   bool ends_on_contact = false;
+  /// The safe region of the foothold this stretch goes to (the VFA's, as the stride TO's
+  /// response gave it: the way to the probing foothold on a map-aided walk), for the MPC's
+  /// foot-placement constraint after its touch-down; false: the whole plane.
+  bool has_region = false;
+  mpc::FootholdRegion region;
 };
 
 /// What the MPC is to do now: a value that the walker renders into mpc::Plan.

@@ -91,7 +91,8 @@ void ProbingWalker::RebuildPlan(const ProbingInput& in, const mpc::StateVector& 
       mpc::TouchdownTarget& td = plan.touchdowns[static_cast<std::size_t>(k)];
       td.p_WF = seg.p_end;
       td.normal_W = in.normal_W;
-      td.has_region = false;
+      td.has_region = seg.has_region;  // the VFA's safe region on the way to the foothold
+      td.region = seg.region;
       td.has_swing_shape = true;
       td.swing_shape = seg.shape;
       td.ends_on_contact = seg.ends_on_contact;

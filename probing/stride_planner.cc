@@ -76,14 +76,24 @@ StridePlanner::StridePlanner(const mpc::CentroidalModel& model, const config::Mp
 
 StridePlanner::~StridePlanner() = default;
 
-void StridePlanner::Solve(const StrideRequest& request, StrideResponse* response) {
+void StridePlanner::Solve(const StrideRequest& request, StrideResponse* response,
+                          const PlanAdapter& adapt) {
   const auto start = std::chrono::steady_clock::now();
   const double cpu_start = ThreadCpuSeconds();
   response->id = request.id;
   response->status = mpc::ToStatus::kInternalError;
   response->iterations = 0;
+  response->targets = {};
   try {
     problem_.plan = MakeStridePlan(problem_.model, gait_, request);
+    if (adapt) adapt(request, &problem_.plan);
+    const mpc::ModeSchedule& schedule = problem_.plan.schedule;
+    for (int sw = 0; sw < schedule.num_swings(); ++sw) {
+      const auto leg = static_cast<std::size_t>(schedule.swing(sw).leg);
+      if (leg < response->targets.size()) {
+        response->targets[leg] = problem_.plan.touchdowns[static_cast<std::size_t>(sw)];
+      }
+    }
     response->status = optimizer_->Solve(request.t0, request.x0);
     response->iterations = optimizer_->info().iterations;
     if (response->usable()) {

@@ -6,6 +6,12 @@
 /// planner's response (the probing foothold, every touch-down and the GRF envelope). Both are
 /// fixed-size values, so that they pass through the daemon's wait-free hand-offs.
 ///
+/// On a map-aided walk the reference touch-downs meet the elevation map here, on the planner
+/// thread, before the TO: the planner's caller adapts the stride plan's touch-down targets with
+/// the VFA (daemon::StridePlannerComponent, daemon/foothold_adapter.h), so that the TO plans
+/// with each safe region as a foot-placement constraint (A p + b >= 0, mpc.foot_placement) and
+/// the response carries the targets back to the machine (and from it to the MPC's plan).
+///
 /// StridePlanner runs the request on Ipopt (mpc::StrideOptimizer): it allocates and takes tens of
 /// milliseconds, so it runs on the daemon's normal-priority planner thread (or, in lock-step, in
 /// simulated time with its measured latency), never on the rt or mpc thread.
@@ -13,6 +19,7 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 
 #include "config/controller_config.h"
@@ -35,6 +42,9 @@ struct StrideRequest {
   /// Reference touch-down of each leg (the probing leg's: the point to probe), m, in W.
   std::array<mpc::Vector3, 4> p_ref_WF{};
   mpc::Vector3 normal_W = mpc::Vector3::UnitZ();  ///< local surface normal
+  /// The walk is map-aided (WalkState::use_map): the references are adapted on the elevation map
+  /// before the TO (see the file comment). false: blind, they stand as they are.
+  bool use_map = false;
 };
 
 /// The TO's answer: a value.
@@ -45,6 +55,10 @@ struct StrideResponse {
   double solve_time_s = 0.0;  ///< wall-clock time of the solve
   double solve_cpu_s = 0.0;   ///< CPU time of the solving thread (what a loaded machine leaves out)
   mpc::StrideResult result;   ///< valid when mpc::IsUsable(status)
+  /// Each leg's touch-down target as the TO was given it (by leg, FR, FL, RR, RL): the
+  /// reference, moved by the VFA on a map-aided walk, its normal, and its safe region
+  /// (has_region false: the whole plane). Set whenever the plan could be made.
+  std::array<mpc::TouchdownTarget, 4> targets{};
   bool usable() const { return mpc::IsUsable(status); }
 };
 
@@ -65,9 +79,16 @@ class StridePlanner {
   StridePlanner& operator=(const StridePlanner&) = delete;
   ~StridePlanner();
 
+  /// What changes the touch-down targets of the plan made from a request (MakeStridePlan) before
+  /// the TO solves it: the VFA on a map-aided walk (daemon::StridePlannerComponent). Must not
+  /// change the schedule.
+  using PlanAdapter = std::function<void(const StrideRequest& request, mpc::Plan* plan)>;
+
   /// Solves `request` into *response (never throws: a bad request or an Ipopt failure is a
-  /// status other than usable, with the reason in info().message).
-  void Solve(const StrideRequest& request, StrideResponse* response);
+  /// status other than usable, with the reason in info().message), the plan's touch-downs first
+  /// passed through `adapt` where given.
+  void Solve(const StrideRequest& request, StrideResponse* response,
+             const PlanAdapter& adapt = {});
 
   const mpc::ToInfo& info() const { return optimizer_->info(); }
   const mpc::StrideTrajectory& trajectory() const { return optimizer_->trajectory(); }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -51,12 +52,11 @@ daemon::WalkRequest WalkRequestOf(WalkVariant variant) {
       request.probe = true;  // the paper's probing walk, footholds without a map
       return request;
     case WalkVariant::kProbeMap:
-      break;
+      request.probe = true;  // the probing walk, its footholds adapted on the map (the VFA)
+      request.use_map = true;
+      return request;
   }
-  throw VariantUnavailable(std::string("unavailable: --variant ") + ToString(variant) +
-                           " needs the elevation map fed to the probing walk's footholds (the "
-                           "VFA in its SEND step), which this build does not have yet (baseline "
-                           "and probe-blind run)");
+  throw VariantUnavailable(std::string("unavailable: --variant ") + ToString(variant));
 }
 
 DaemonController::DaemonController(const model::RobotModel& model,
@@ -82,7 +82,10 @@ void DaemonController::Reset(const hal::RobotState& /*state*/) {
   cycle_.emplace(robot_, controller_, daemon_, feed_forward_);
   locomotion_.emplace(cycle_->model(), robot_, controller_);
   stride_planner_.emplace(locomotion_->stride_planning(), locomotion_->centroidal_model(),
-                          controller_);
+                          controller_, maps_.get(), [](std::string_view line) {
+                            std::fprintf(stderr, "surefoot-sim: vfa: %.*s\n",
+                                         static_cast<int>(line.size()), line.data());
+                          });
   cycle_->AttachLocomotion(&*locomotion_);
   sequencer_.emplace(daemon_.stand_on_start, &commands_);
   walk_sent_ = false;
@@ -95,6 +98,8 @@ void DaemonController::Reset(const hal::RobotState& /*state*/) {
   to_iterations_.clear();
   to_cpu_times_.reserve(kMaxReports);
   to_iterations_.reserve(kMaxReports);
+  footholds_.clear();
+  footholds_.reserve(kMaxReports);
   reports_.reserve(kMaxReports);
   events_.reserve(kMaxEvents);
   to_times_.reserve(kMaxReports);
@@ -162,6 +167,12 @@ void DaemonController::DrainRecords(std::chrono::nanoseconds t) {
       to_times_.push_back(stride_planner_->last_job_s());
       to_cpu_times_.push_back(stride_planner_->last_job_cpu_s());
       to_iterations_.push_back(stride_planner_->last_job_iterations());
+    }
+    // The probing leg's foothold as the VFA left it (the stride's first swing).
+    const daemon::FootholdAdapter& vfa = stride_planner_->foothold_adapter();
+    if (vfa.stride_swings() > 0 && footholds_.size() < footholds_.capacity()) {
+      const terrain::FootholdAdaptation& a = vfa.stride_adaptation(0);
+      footholds_.push_back({Seconds(t), a.leg, a.status, a.p_ref_W, a.p_W, a.has_region});
     }
   }
   const daemon::WalkState& walk = scheduler_->state().walk;
@@ -290,6 +301,24 @@ std::string DaemonController::MetricsJson() const {
        << Number(median_of(to_times_)) << ", \"wall_max_s\": " << Number(max_of(to_times_))
        << ", \"median_iterations\": " << Number(median_of(iterations)) << ", \"max_iterations\": "
        << Number(max_of(iterations)) << ", \"cpu_overruns\": " << overruns << "},\n";
+  // The VFA (terrain/vfa.h) on the planner thread: each stride's adaptations by status, and the
+  // probing leg's foothold of each request (the reference and where the VFA moved it).
+  const daemon::FootholdAdapter& vfa = stride_planner_->foothold_adapter();
+  json << "    \"vfa\": {\"use_map\": " << (walk_ && walk_->use_map ? "true" : "false")
+       << ", \"maps_published\": " << maps_->published() << ", \"adaptations\": {";
+  for (std::size_t k = 0; k < vfa.counts().size(); ++k) {
+    json << (k ? ", " : "") << "\""
+         << terrain::ToString(static_cast<terrain::AdaptStatus>(k)) << "\": " << vfa.counts()[k];
+  }
+  json << "}, \"footholds\": [";
+  for (std::size_t i = 0; i < footholds_.size(); ++i) {
+    const FootholdRecord& f = footholds_[i];
+    json << (i ? ",\n      " : "\n      ") << "{\"t_s\": " << Number(f.t_s)
+         << ", \"leg\": " << f.leg << ", \"status\": \"" << terrain::ToString(f.status)
+         << "\", \"p_ref_W\": " << Vector(f.p_ref_W) << ", \"p_W\": " << Vector(f.p_W)
+         << ", \"has_region\": " << (f.has_region ? "true" : "false") << "}";
+  }
+  json << (footholds_.empty() ? "]},\n" : "\n    ]},\n");
   json << "    \"log\": [";
   for (std::size_t i = 0; i < reports_.size(); ++i) {
     const probing::ProbeReport& r = reports_[i];

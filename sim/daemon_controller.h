@@ -21,6 +21,8 @@
 #include <string_view>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "config/controller_config.h"
 #include "config/robot_config.h"
 #include "daemon/daemon_config.h"
@@ -34,14 +36,16 @@
 #include "sim/controller.h"
 #include "sim/scenario.h"
 #include "sim/scenario_runner.h"
+#include "terrain/vfa.h"
 
 namespace surefoot::sim {
 
 /// The walk that the daemon controller commands for `variant` (its probe and use_map flags; the
 /// direction is the scenario's): the one place that maps `surefoot-sim run --variant` (resolved
-/// by ResolveWalkVariant) to the daemon's walk. Throws VariantUnavailable ("unavailable: ...")
-/// for a variant this build cannot run: probe-map, until the probing walk's SEND step adapts
-/// its footholds on the elevation map that reaches the controller (ObserveElevationMap).
+/// by ResolveWalkVariant) to the daemon's walk. probe-map is the probing walk with use_map: the
+/// runner feeds it the elevation map (ObserveElevationMap) and the planner thread's VFA adapts
+/// its footholds on it. Throws VariantUnavailable ("unavailable: ...") for a variant this build
+/// cannot run (none today).
 daemon::WalkRequest WalkRequestOf(WalkVariant variant);
 
 /// An identity (non-copyable).
@@ -84,6 +88,18 @@ class DaemonController final : public Controller {
   const std::vector<probing::Event>& events() const { return events_; }
   /// Wall-clock time of each stride TO solve so far, s.
   const std::vector<double>& stride_to_times() const { return to_times_; }
+  /// The probing leg's foothold of each stride TO request as the VFA left it (a value).
+  struct FootholdRecord {
+    double t_s = 0.0;  ///< when the planner answered (simulated time)
+    int leg = -1;
+    terrain::AdaptStatus status = terrain::AdaptStatus::kDisabled;
+    Eigen::Vector3d p_ref_W = Eigen::Vector3d::Zero();  ///< SEND's reference, controller's W
+    Eigen::Vector3d p_W = Eigen::Vector3d::Zero();      ///< the VFA's foothold (the reference
+                                                        ///< unless adapted)
+    bool has_region = false;
+  };
+  const std::vector<FootholdRecord>& foothold_records() const { return footholds_; }
+  const daemon::StridePlannerComponent& stride_planner() const { return *stride_planner_; }
   const daemon::Locomotion& locomotion() const { return *locomotion_; }
 
   /// The controller's elevation maps (the reader is the probing state machine's SEND step: it
@@ -112,6 +128,7 @@ class DaemonController final : public Controller {
   std::vector<double> to_times_;      // wall-clock
   std::vector<double> to_cpu_times_;
   std::vector<int> to_iterations_;
+  std::vector<FootholdRecord> footholds_;
   std::uint64_t dropped_records_ = 0;
   std::uint64_t seen_jobs_ = 0;
   double probing_s_ = 0.0;  // time with a foot being probed (PROBE, PROBE_AROUND)

@@ -49,16 +49,18 @@ void SimMapFeed::OnStep() {
   if (!mapper_.sweeping()) {
     const Eigen::Isometry3d& X_SimB = sim_.robot().truth().X_WB;
     if (!mapper_.StartSweep(sim_.world().time(), X_SimB)) return;
-    if (!odometry_(&X_WB_at_start_)) {
+    if (!odometry_(&X_WB_at_start_, &stamp_at_start_)) {
       mapper_.CancelSweep();
       skipped_.fetch_add(1, std::memory_order_relaxed);
       return;
     }
   }
   if (!mapper_.ContinueSweep(rows_per_step_)) return;
+  terrain::ElevationMap& map = sink_.BeginWrite();
   ToControllerMap(mapper_.map(), mapper_.sweep_pose(), X_WB_at_start_,
                   mapper_.settings().noise_stddev, frame_,
-                  published_.load(std::memory_order_relaxed) + 1, &sink_.BeginWrite());
+                  published_.load(std::memory_order_relaxed) + 1, &map);
+  map.stamp = stamp_at_start_;  // the controller's clock, which the VFA ages the map on
   sink_.Publish();
   published_.fetch_add(1, std::memory_order_relaxed);
 }

@@ -42,12 +42,15 @@ void ToControllerMap(const HeightGrid& grid, const Eigen::Isometry3d& X_SimB,
 /// An identity (non-copyable). `sim` and `sink` must outlive it.
 class SimMapFeed {
  public:
-  /// The controller's estimate of its base pose in its odometry frame W now, or false while it
-  /// has none (the sweep is then skipped). Called on the thread that steps the world.
-  using Odometry = std::function<bool(Eigen::Isometry3d* X_WB)>;
+  /// The controller's estimate of its base pose in its odometry frame W now and the time of that
+  /// estimate on the controller's clock (DaemonState::time: surefootd's monotonic clock, not the
+  /// world's simulated time), or false while it has none (the sweep is then skipped). Called on
+  /// the thread that steps the world.
+  using Odometry = std::function<bool(Eigen::Isometry3d* X_WB, std::chrono::nanoseconds* now)>;
 
   /// Adds the hook to sim's world. `settings` as LoadScenario validates them; maps are stamped
-  /// in simulated time (the daemon's clock under --hal sim) and named `frame`.
+  /// with the odometry's time at the sweep's start (the controller's clock, on which the VFA
+  /// ages them) and named `frame`.
   SimMapFeed(Simulation& sim, const ElevationMapSettings& settings, std::uint64_t seed,
              std::string frame, daemon::MapSource& sink, Odometry odometry);
   SimMapFeed(const SimMapFeed&) = delete;
@@ -72,6 +75,7 @@ class SimMapFeed {
   int rows_per_step_ = 1;
   int hook_ = 0;
   Eigen::Isometry3d X_WB_at_start_ = Eigen::Isometry3d::Identity();
+  std::chrono::nanoseconds stamp_at_start_{0};
   std::atomic<std::uint64_t> published_{0};
   std::atomic<std::uint64_t> skipped_{0};
 };

@@ -16,6 +16,9 @@ surefoot_add_gtest(daemon_foothold_adapter_test SOURCES foothold_adapter_test.cc
   DEPS surefoot_daemon_testing LABELS daemon)
 target_compile_definitions(daemon_foothold_adapter_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(daemon_foothold_adapter_test PRIVATE -UNDEBUG)
+# ... and where SEND's stride request meets the map: the planner thread's VFA before the TO.
+surefoot_add_gtest(daemon_stride_vfa_test SOURCES stride_vfa_test.cc
+  DEPS surefoot_daemon_testing LABELS daemon)
 
 # The state segment, read by a second process.
 add_executable(shm_reader_probe shm_reader_probe.cc)

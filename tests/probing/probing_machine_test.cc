@@ -570,5 +570,56 @@ TEST(ProbingSettingsTest, RefusesOutOfRangeFiguresNamingTheField) {
   }
 }
 
+// A map-aided response (daemon::StridePlannerComponent's VFA): the probing leg's target with a
+// safe region 4 cm behind its reference. Where the TO's touch-down lies in the region the machine
+// probes it; where the relaxed barrier let it out (here: at the reference), the VFA's foothold.
+// Either way the way there carries the region into the MPC's plan (the air segments).
+mpc::FootholdRegion BoxAround(const Vector3& c, double half) {
+  mpc::FootholdRegion r;
+  r.A << 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0;
+  r.b << half - c.x(), half + c.x(), half - c.y(), half + c.y();
+  return r;
+}
+
+TEST_F(ProbingMachineTest, AResponsesSafeRegionKeepsTheProbingFootholdInsideIt) {
+  for (const bool to_inside : {true, false}) {
+    SCOPED_TRACE(to_inside ? "the TO touched down inside" : "the TO touched down outside");
+    ProbingRig rig;
+    Vector3 vfa = Vector3::Zero();
+    Vector3 to = Vector3::Zero();
+    rig.edit_response = [&](const StrideRequest& request, StrideResponse* r) {
+      const auto l = static_cast<std::size_t>(request.leg);
+      vfa = request.p_ref_WF[l] - Vector3(0.04, 0.0, 0.0);
+      mpc::TouchdownTarget& t = r->targets[l];
+      t.p_WF = vfa;
+      t.has_region = true;
+      t.region = BoxAround(vfa, 0.02);
+      to = to_inside ? Vector3(vfa + Vector3(0.01, 0.0, 0.0)) : request.p_ref_WF[l];
+      r->result.envelope.p_WF = to;
+    };
+    rig.Start();
+    ASSERT_TRUE(rig.RunUntil([&] { return rig.machine().phase(kRL) == LegPhase::kDetectContact; },
+                             10.0));
+    const MotionPlan& m = rig.machine().motion();
+    ASSERT_EQ(m.air_leg, kRL);
+    ASSERT_GT(m.num_air, 0);
+    const Vector3 expected = to_inside ? to : vfa;
+    // The first segment aims press_depth_m below the foothold (level ground: straight down).
+    EXPECT_NEAR((m.air[0].p_end - expected).head<2>().norm(), 0.0, 1e-9);
+    for (int i = 0; i < m.num_air; ++i) {
+      const AirSegment& seg = m.air[static_cast<std::size_t>(i)];
+      EXPECT_TRUE(seg.has_region) << i;
+      EXPECT_EQ(seg.region.b, BoxAround(vfa, 0.02).b) << i;
+    }
+    // Its first probe is there, and a later lift (probe-around) carries no region.
+    ASSERT_TRUE(rig.RunUntil([&] { return rig.machine().num_reports() > 0; }, 20.0));
+    EXPECT_NEAR((rig.machine().report(0).p_target_WF - expected).head<2>().norm(), 0.0, 1e-9);
+    ASSERT_TRUE(rig.RunUntil([&] { return rig.machine().phase(kRL) == LegPhase::kProbeAround &&
+                                          rig.machine().motion().air_leg == kRL; },
+                             10.0));
+    EXPECT_FALSE(rig.machine().motion().air[0].has_region);
+  }
+}
+
 }  // namespace
 }  // namespace surefoot::probing

@@ -54,6 +54,8 @@ class ProbingRig {
   /// reads 60 N.
   bool press_follows_plan = false;
   double released_force_n = 30.0;
+  /// Changes each response before the machine gets it (e.g. a VFA's targets, a TO's touch-down).
+  std::function<void(const StrideRequest&, StrideResponse*)> edit_response;
 
   explicit ProbingRig(const ProbingSettings& settings = RigSettings(),
                       const ProbingGeometry& geometry = RigGeometry())
@@ -157,6 +159,7 @@ class ProbingRig {
     e.p_WF = request.p_ref_WF[static_cast<std::size_t>(request.leg)];
     const auto forces = EnvelopeForces();
     for (std::size_t i = 0; i < forces.size(); ++i) e.forces[i].f_W = forces[i];
+    if (edit_response) edit_response(request, &r);
     return r;
   }
 

@@ -1,12 +1,14 @@
 // The probing walk in the simulator: surefootd's controller assembly (sim::DaemonController:
 // RtCycle, Locomotion with the probing walker, the stride TO on the background slot) in
-// lock-step with the ODE robot, on rigid ground and on the plank field. The figures are printed;
-// the bounds are the outcome asserted.
+// lock-step with the ODE robot, on rigid ground, on the plank field, and map-aided before a
+// missing plank (the simulated elevation map fed as surefoot-sim run --map feeds it, the VFA on
+// the planner thread). The figures are printed; the bounds are the outcome asserted.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -14,6 +16,7 @@
 #include "model/algorithms.h"
 #include "probing/probing_types.h"
 #include "sim/daemon_controller.h"
+#include "sim/elevation_map.h"
 #include "sim/scenario.h"
 #include "sim/simulation.h"
 #include "tests/sim/sim_test_util.h"
@@ -29,12 +32,14 @@ using probing::ProbeVerdict;
 class ProbingSimRig {
  public:
   ProbingSimRig(const char* scenario_file, std::uint64_t seed, StartPose start, double walk_start_s,
-                bool probe = true)
+                bool probe = true, bool use_map = false)
       : scenario_(LoadScenario(std::string(SUREFOOT_SOURCE_DIR) + "/" + scenario_file)),
         sim_(testing::Aliengo(), DefaultSimConfig(), scenario_.terrain, start,
              model::Vector12(testing::RobotConfig().nominal_stance.data()), seed),
         controller_(testing::Aliengo(), testing::RobotConfig(), testing::ControllerConfig(), 9.81,
-                    daemon::DaemonConfig{}, Walk(walk_start_s, probe)) {
+                    daemon::DaemonConfig{}, Walk(walk_start_s, probe, use_map)) {
+    // A map-aided walk is fed the ray caster's map, as the runner feeds a probe-map run.
+    if (use_map) mapper_.emplace(sim_.terrain(), scenario_.elevation_map, ElevationMapSeed(seed));
     SimHardware& hw = sim_.hardware();
     EXPECT_EQ(hw.Init(), hal::TransitionStatus::kOk);
     EXPECT_EQ(hw.Configure(), hal::TransitionStatus::kOk);
@@ -45,16 +50,21 @@ class ProbingSimRig {
     values_.assign(columns_.size(), 0.0);
   }
 
-  static ScenarioWalk Walk(double start_s, bool probe) {
+  static ScenarioWalk Walk(double start_s, bool probe, bool use_map) {
     ScenarioWalk walk;
     walk.start = std::chrono::nanoseconds(static_cast<std::int64_t>(start_s * 1e9));
     walk.probe = probe;
+    walk.use_map = use_map;
     return walk;
   }
 
   // One 4 ms control cycle (physics at 1 kHz).
   void Cycle() {
     sim_.hardware().Read(&state_);
+    const model::Isometry3& X_WB = sim_.robot().truth().X_WB;
+    if (mapper_ && mapper_->Update(state_.stamp, X_WB)) {
+      controller_.ObserveElevationMap(mapper_->map(), X_WB, scenario_.elevation_map.noise_stddev);
+    }
     controller_.Step(state_.stamp, state_, &command_);
     sim_.hardware().Write(command_);
     for (int k = 0; k < 4; ++k) sim_.Step();
@@ -104,6 +114,7 @@ class ProbingSimRig {
   Scenario scenario_;
   Simulation sim_;
   DaemonController controller_;
+  std::optional<ElevationMapper> mapper_;
   hal::RobotState state_;
   hal::RobotCommand command_;
   std::vector<std::string> columns_;
@@ -262,6 +273,75 @@ TEST(ProbingSimTest, PlankEndCollapseIsDetectedOnTheFirstHoldAndTheLegLifts) {
   // the plank gives way is large (0.55 rad measured): recorded above, not hidden.
   EXPECT_GT(rig.min_height(), 0.3);
   EXPECT_LT(rig.max_tilt(), 60.0 * std::numbers::pi / 180.0);
+}
+
+// Map-aided before a missing plank (tests/probing/hole_ahead.yaml): FL's reference foothold of its
+// first turn lies in the hole; the VFA on the planner thread moves it onto the deck, the TO plans
+// there, and every point FL is sent to and touches down on is on the deck, none in the hole. The
+// walk's footholds are in the controller's frame, whose origin is the base's start (x = 0.70 in
+// W): ground truth is asked at the point shifted by it.
+TEST(ProbingSimTest, AMapAidedTurnBeforeAMissingPlankKeepsTheFootOutOfTheHole) {
+  constexpr double kStartX = 0.70;
+  ProbingSimRig rig("tests/probing/hole_ahead.yaml", 1, StartPose{kStartX, 0.0, 0.0}, 3.0,
+                    /*probe=*/true, /*use_map=*/true);
+  constexpr int kFl = 1;
+  const Terrain& terrain = rig.sim().terrain();
+  // The hole: row 0's left plank, x 1.0 to 1.25, y 0.0025 to 0.2025 in W (its floor the ground).
+  auto in_hole = [](const model::Vector3& p_W) {
+    return p_W.x() > 1.0 && p_W.x() < 1.25 && p_W.y() > 0.0025 && p_W.y() < 0.2025;
+  };
+  auto world = [](const model::Vector3& p) {
+    return model::Vector3(p.x() + kStartX, p.y(), p.z());
+  };
+  auto fl_turn_done = [&] {
+    int fl = 0;
+    for (const ProbeReport& r : rig.controller().probe_reports()) fl += r.leg == kFl ? 1 : 0;
+    return fl >= 5;  // the foothold and the four points around it
+  };
+  ASSERT_TRUE(rig.RunUntil(fl_turn_done, 60.0))
+      << "probes so far: " << rig.controller().probe_reports().size();
+
+  // FL's first request: its reference in the hole, adapted onto the deck with a safe region.
+  const DaemonController::FootholdRecord* first = nullptr;
+  for (const DaemonController::FootholdRecord& f : rig.controller().foothold_records()) {
+    std::printf("t %.2f leg %d vfa %s reference W (%.3f %.3f %.3f) -> (%.3f %.3f %.3f)%s\n",
+                f.t_s, f.leg, std::string(terrain::ToString(f.status)).c_str(),
+                world(f.p_ref_W).x(), world(f.p_ref_W).y(), world(f.p_ref_W).z(),
+                world(f.p_W).x(), world(f.p_W).y(), world(f.p_W).z(),
+                f.has_region ? ", region" : "");
+    if (f.leg == kFl && first == nullptr) first = &f;
+  }
+  ASSERT_NE(first, nullptr);
+  EXPECT_TRUE(in_hole(world(first->p_ref_W))) << world(first->p_ref_W).transpose();
+  EXPECT_EQ(first->status, terrain::AdaptStatus::kAdapted);
+  EXPECT_TRUE(first->has_region);
+  EXPECT_FALSE(in_hole(world(first->p_W))) << world(first->p_W).transpose();
+  EXPECT_LT(world(first->p_W).x(), 0.995);  // on the deck (it ends a gap before the field)
+
+  // Every point FL was sent to, and touched down on, lies on the deck's top (ground truth), and
+  // each held.
+  int fl_reports = 0;
+  for (const ProbeReport& r : rig.controller().probe_reports()) {
+    std::printf("t %.2f leg %d attempt %d point %d target W (%.3f %.3f) contact W (%.3f %.3f "
+                "%.3f) displacement %.1f mm verdict %s\n",
+                r.t_s, r.leg, r.attempt, r.point, world(r.p_target_WF).x(),
+                world(r.p_target_WF).y(), world(r.p_WF).x(), world(r.p_WF).y(),
+                world(r.p_WF).z(), 1e3 * r.displacement_m,
+                std::string(probing::ToString(r.verdict)).c_str());
+    if (r.leg != kFl) continue;
+    ++fl_reports;
+    const model::Vector3 target = world(r.p_target_WF);
+    const model::Vector3 contact = world(r.p_WF);
+    EXPECT_FALSE(in_hole(target)) << target.transpose();
+    EXPECT_FALSE(in_hole(contact)) << contact.transpose();
+    EXPECT_NEAR(terrain.NominalHeightAt(contact.x(), contact.y()), 0.12, 1e-6)
+        << contact.transpose();
+    EXPECT_EQ(r.verdict, ProbeVerdict::kSafe);
+  }
+  EXPECT_EQ(fl_reports, 5);
+  std::printf("min base height %.3f m, max tilt %.3f rad\n", rig.min_height(), rig.max_tilt());
+  EXPECT_GT(rig.min_height(), 0.3);
+  EXPECT_LT(rig.max_tilt(), 0.2);
 }
 
 }  // namespace

@@ -94,14 +94,12 @@ TEST(EvalCommandTest, SmokeSuiteSummarisesEveryRunAndShardsMergeToTheSameSummary
   for (const std::string scenario : {"planks", "flat"}) {
     const GroupSummary* map = Group(whole, scenario, "probe-map");
     ASSERT_NE(map, nullptr) << scenario;
-    // Until an elevation map reaches the probing walk: unavailable, not a failure of the robot.
+    // The probing walk on the elevation map (the VFA on the planner thread) runs as the others.
     EXPECT_EQ(map->runs, 2);
-    EXPECT_EQ(map->unavailable + map->ran, 2);
-    if (map->unavailable > 0) {
-      EXPECT_NE(map->unavailable_message.find("unavailable: --variant probe-map"),
-                std::string::npos)
-          << map->unavailable_message;
-    }
+    EXPECT_EQ(map->ran, 2);
+    EXPECT_EQ(map->unavailable, 0);
+    EXPECT_EQ(map->errors, 0);
+    EXPECT_EQ(map->runs_with_probing, 2);
     const GroupSummary* blind = Group(whole, scenario, "probe-blind");
     ASSERT_NE(blind, nullptr) << scenario;
     EXPECT_EQ(blind->ran, 2);
@@ -120,10 +118,6 @@ TEST(EvalCommandTest, SmokeSuiteSummarisesEveryRunAndShardsMergeToTheSameSummary
     const fs::path run_dir = dir / "whole" / r.dir;
     EXPECT_TRUE(fs::is_regular_file(run_dir / "stdout.txt"));
     EXPECT_TRUE(fs::is_regular_file(run_dir / "stderr.txt"));
-    if (r.variant == "probe-map" && r.status == "unavailable") {
-      EXPECT_FALSE(fs::exists(run_dir / "metrics.json"));
-      continue;
-    }
     EXPECT_EQ(r.status, "ok") << r.message;
     EXPECT_EQ(r.exit_code, 0);
     EXPECT_FALSE(r.outcome.empty());
@@ -133,7 +127,7 @@ TEST(EvalCommandTest, SmokeSuiteSummarisesEveryRunAndShardsMergeToTheSameSummary
     EXPECT_GT(r.real_time_factor, 0.0);
     const std::string metrics = ReadText(run_dir / "metrics.json");
     EXPECT_NE(metrics.find("\"variant\": \"" + r.variant + "\""), std::string::npos);
-    EXPECT_EQ(r.has_probing, r.variant == "probe-blind");
+    EXPECT_EQ(r.has_probing, r.variant != "baseline");
     EXPECT_NE(metrics.find("\"seed\": " + std::to_string(r.seed)), std::string::npos);
     EXPECT_GT(ReadText(run_dir / "telemetry.csv").size(), 1000u);
     const YAML::Node terrain = ReadJsonFile(run_dir / "terrain.json");
@@ -312,7 +306,7 @@ TEST(EvalCommandTest, RefusesBadArgumentsAndBadSuitesWithTheirReasons) {
 }
 
 // Each way of choosing the walk, as the run's own record says it walked (metrics.json's
-// "variant" and the probing record's "walk"), and probe-map refused as unavailable.
+// "variant", the probing record's "walk" and whether its VFA was given the map).
 TEST(EvalCommandTest, RunsWalkAsTheVariantOrElseTheScenarioAndNoProbeSay) {
   const fs::path dir = EvalTempDir("variant");
   // flat.yaml with walk.probe false.
@@ -327,6 +321,7 @@ TEST(EvalCommandTest, RunsWalkAsTheVariantOrElseTheScenarioAndNoProbeSay) {
     std::vector<std::string> args;
     std::string variant;  // metrics.json's
     std::string walk;     // its probing record's
+    bool use_map = false;  // its VFA record's
   };
   const std::vector<Case> cases = {
       {{flat}, "probe-blind", "probing"},
@@ -336,6 +331,9 @@ TEST(EvalCommandTest, RunsWalkAsTheVariantOrElseTheScenarioAndNoProbeSay) {
       {{flat, "--no-probe", "--variant", "baseline"}, "baseline", "baseline"},
       {{no_probe}, "baseline", "baseline"},
       {{no_probe, "--variant", "probe-blind"}, "probe-blind", "probing"},
+      {{flat, "--variant", "probe-map"}, "probe-map", "probing", true},
+      {{flat, "--map"}, "probe-map", "probing", true},
+      {{flat, "--blind"}, "probe-blind", "probing"},
   };
   int k = 0;
   for (const Case& c : cases) {
@@ -353,15 +351,8 @@ TEST(EvalCommandTest, RunsWalkAsTheVariantOrElseTheScenarioAndNoProbeSay) {
     EXPECT_EQ(metrics["variant"].as<std::string>(), c.variant);
     ASSERT_TRUE(metrics["probing"].IsMap());
     EXPECT_EQ(metrics["probing"]["walk"].as<std::string>(), c.walk);
+    EXPECT_EQ(metrics["probing"]["vfa"]["use_map"].as<bool>(), c.use_map);
   }
-  const ChildResult map = RunSim({"run", flat, "--variant", "probe-map", "--duration", "1",
-                                  "--quiet", "--out", (dir / "map").string()});
-  EXPECT_EQ(map.exit_code, 3) << map.err;
-  EXPECT_NE(map.err.find("surefoot-sim run: unavailable: --variant probe-map needs the elevation "
-                         "map fed to the probing walk"),
-            std::string::npos)
-      << map.err;
-  EXPECT_FALSE(fs::exists(dir / "map" / "metrics.json"));
   const ChildResult both = RunSim({"run", flat, "--no-probe", "--variant", "probe-blind",
                                    "--duration", "1", "--out", (dir / "both").string()});
   EXPECT_EQ(both.exit_code, 2) << both.err;

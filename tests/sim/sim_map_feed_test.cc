@@ -44,10 +44,12 @@ Scenario MissingPlanks() {
   return LoadScenario(SUREFOOT_SOURCE_DIR "/config/scenarios/planks_missing.yaml");
 }
 
-// The odometry of a controller that believes itself at the origin, 0.40 m up.
-bool OriginOdometry(Eigen::Isometry3d* X_WB) {
+// The odometry of a controller that believes itself at the origin, 0.40 m up, at 50 s on its
+// clock (which is not the world's: surefootd's is the monotonic clock).
+bool OriginOdometry(Eigen::Isometry3d* X_WB, std::chrono::nanoseconds* now) {
   *X_WB = Eigen::Isometry3d::Identity();
   X_WB->translation() = Eigen::Vector3d(0.0, 0.0, 0.40);
+  *now = std::chrono::seconds(50);
   return true;
 }
 
@@ -98,8 +100,9 @@ TEST(SimMapFeed, PublishesOneRegisteredMapPerPeriodInSlices) {
   ASSERT_NE(map, nullptr);
   EXPECT_EQ(map->frame_name(), "odom");
   EXPECT_EQ(map->sequence, 10u);
-  // Started at 0.901 s (the first step ends at 1 ms), completed 50 steps later.
-  EXPECT_EQ(map->stamp, std::chrono::microseconds(901000));
+  // Started at 0.901 s of the world's time (the first step ends at 1 ms), completed 50 steps
+  // later; stamped on the controller's clock, as the odometry gave it at the sweep's start.
+  EXPECT_EQ(map->stamp, std::chrono::seconds(50));
   // Registered: the robot's true position then is the odometry's origin (to a cell: the grid
   // keeps the world's lattice), 0.40 m above W's z = 0; the deck 20 cm ahead lies as far below
   // the base in W as it did in the world.
@@ -118,7 +121,7 @@ TEST(SimMapFeed, SkipsSweepsWithoutOdometry) {
                  model::NominalStanceJoints(), 1);
   auto maps = std::make_unique<daemon::MapSource>();
   SimMapFeed feed(sim, scenario.elevation_map, 3, "odom", *maps,
-                  [](Eigen::Isometry3d*) { return false; });
+                  [](Eigen::Isometry3d*, std::chrono::nanoseconds*) { return false; });
   for (int step = 0; step < 500; ++step) sim.Step();
   EXPECT_EQ(feed.published(), 0u);
   EXPECT_EQ(feed.skipped(), 5u);

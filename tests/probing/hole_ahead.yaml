@@ -1,0 +1,87 @@
+# A test fixture (tests/probing/probing_sim_test.cc), not a terrain of the evaluation: the plank
+# platform of config/scenarios/planks_missing.yaml (whose comments explain every key), two rows,
+# the shipped springs, with row 0's left plank missing right where FL steps first. The robot
+# starts on the deck with its base at x = 0.70, FL's foot about 5 cm before the deck's end
+# (0.995); the crawl's order is RL, FL, RR, FR, so FL's is the second turn, and its reference
+# foothold, 10 cm ahead (x ~ 1.04), lies 4 cm into the hole (x 1.0 to 1.25, y 0.0025 to 0.2025):
+# the hole's floor is the ground, 12 cm below the deck, and the beam (|y| < 0.05) 1.8 cm below
+# it, too narrow to stand on. The VFA must keep FL on the deck; blind, it would reach into the
+# hole.
+
+name: hole_ahead             # shown in logs and metrics
+seed: 1                      # seed of a run that names none (surefoot-sim run --seed N overrides)
+duration: 120              # s of simulated time a run may last
+course_length: 2.6           # m: the run succeeds when the base reaches x >= this (past the field)
+friction: 0.5                # Coulomb coefficient of every terrain surface (the paper's mu_c). [0, 5]
+
+start:                       # base start in W; height = terrain height there + standing height
+  x: 0.70                    # m: FL's foot ~5 cm before the deck's end (see the head of this file)
+  y: 0.0                     # m, on the beam's line
+  yaw: 0.0                   # rad, facing +x. [-pi, pi]
+
+elevation_map:               # the simulated robot-centric 2.5D map (sim/elevation_map.h)
+  length: 2.0                # m along x of W, centred on the base. [0.1, 20]
+  width: 2.0                 # m along y of W. [0.1, 20]
+  resolution: 0.02           # m, cell edge. [0.005, min(1, length, width)]
+  rate_hz: 10.0              # updates per simulated second. (0, 1000]
+  noise_stddev: 0.003        # m, Gaussian noise per cell and update. [0, 0.5]
+  rays_per_cell_side: 2      # n x n rays per cell, highest hit kept: 5 mm gaps go unseen. [1, 8]
+  max_height: 0.5            # m above the base where rays start; higher surfaces are clipped. (0, 5]
+  max_depth: 1.0             # m below the base beyond which nothing is seen (NaN). (0, 10]
+
+terrain:
+  type: planks               # one of flat, steps, planks, rocks, foam
+  # What the paper gives (Sec. III): wooden planks attached to a central beam, each 200 x 250 mm,
+  # 4 rows, about 1 m in all, a spring at the end of each plank "so the plank acts as a lever when
+  # a force is applied". Every other figure below is the project's assumption, said so beside it,
+  # checked against physics; none was chosen for a controller's result (checked for issue 12).
+  # The lever: each plank rests with its inner part on the beam and turns about the beam's top
+  # edge (|y| = beam_width / 2, at the plank's underside), so a load outboard of that edge tilts
+  # the far end down (lifting the inner part off the beam) and a load over the beam only presses
+  # it onto the beam. A preloaded spring under the far end holds the plank level until
+  # F d > preload x lever + 0.31 N m of the plank's own weight, with d the load's distance
+  # outboard of the hinge and lever = hinge to far end = 0.2025 - 0.05 = 0.1525 m; past that it
+  # tilts by (F d - preload x lever) / (stiffness x lever^2). Plank index = 2 x row + side (side 0
+  # right, y < 0).
+  start_x: 1.0               # m, fixed
+  rows: 2                    # [1, 100]
+  plank_length: 0.25         # m along x: the paper's 250 mm (4 of them make its 1 m). [0.05, 2]
+  plank_width: 0.20          # m along y, from the centreline out: the paper's 200 mm. [0.05, 2]
+  plank_thickness: 0.018     # m: assumed, an 18 mm plywood board. [0.005, 0.2]
+  plank_mass: 0.6            # kg: assumed; 0.25 x 0.20 x 0.018 m of plywood (~600 kg/m^3) is
+                             # 0.54 kg, plus the spring's fitting. [0.05, 50]
+  gap: 0.005                 # m between neighbouring planks: assumed; the paper's planks are
+                             # "close enough that the map hardly detects any gap". [0, 0.1]
+  beam_width: 0.10           # m: assumed, a 100 mm timber beam (the paper: "a central beam"). The
+                             # planks rest on it for |y| < 0.05: there a foot is safe whatever the
+                             # spring. [0, gap + 2 plank_width)
+  top_height: 0.12           # m, plank top above the ground: assumed. It leaves 0.102 m under a
+                             # plank, room for a foot (53 mm sphere) and calf to slide beneath, as
+                             # the paper's baseline legs did (Fig. 6c). (plank_thickness, 2]
+  spring_stiffness: 1000     # N/m at the far end: the middle of planks_missing.yaml's 800..1200
+  spring_preload: 45         # N: the middle of planks_missing.yaml's 35..55
+  spring_damping: 20         # N s/m at the far end: assumed. With the plank's 3.7e-3 kg m^2 about
+                             # the hinge, critical damping is about 25 N s/m (zeta ~ 0.8): an
+                             # unloaded plank springs back in a few tens of ms without ringing (a
+                             # bare coil spring damps less, the hinge's friction adds). [0, 1e4]
+  max_tilt: 0.5              # rad where the far end stops: assumed, the spring near solid (the far
+                             # end's underside then 0.102 - 0.1525 sin 0.5 = 0.029 m above the
+                             # ground; with no stop its corner would reach the ground at 0.73
+                             # rad). (0, 1.5]
+  tilted_threshold: 0.035    # rad (2 deg): ground truth counts a plank as tilted past this. (0, max_tilt]
+  missing: [1]               # row 0, left (2 x row + side): under FL's first reference.
+                             # each in [0, 2 rows)
+  missing_share: 0.0         # share of the other planks removed at random (seeded). [0, 1]
+  deck:                      # fixed decks flush with the planks, before and after the field
+    length_before: 1.5       # m along x before the field. [0, 10]
+    length_after: 1.2        # m along x after it. [0, 10]
+    width: 0.8               # m along y, centred. [0.1, 10]
+
+walk:                        # optional: the operator's walk for the daemon controller, as
+                             # `surefootctl walk --map --dir X,Y` would command it
+  start: 3.0                 # s of simulated time (later if the robot is not standing yet). [0, duration)
+  direction: [1.0, 0.0]      # in the base heading frame, x forward; each in [-1, 1], norm >= 0.1
+  probe: true                # optional, default true: the paper's probing walk; false (or
+                             # surefoot-sim run --no-probe): the MPC-only baseline
+  use_map: true              # optional, default false: on the elevation map (the VFA); --blind
+                             # for the comparison
