@@ -117,11 +117,33 @@ void FootVelocityTrackingCost::AddQuadraticApproximation(const NodeContext& node
     const Matrix3x24& Jx = node.kin.dv_WF_dx[l];
     const Matrix3 Ju = node.kin.dv_WF_du[l].middleCols<3>(idx::LegJointVelocities(leg));
     const int ju = idx::LegJointVelocities(leg);
+    const int jq = idx::LegJoints(leg);
     approx->value += 0.5 * w * r.squaredNorm();
     approx->dfdx.noalias() += w * Jx.transpose() * r;
     approx->dfdu.segment<3>(ju).noalias() += w * Ju.transpose() * r;
-    approx->dfdxx.noalias() += w * Jx.transpose() * Jx;
-    approx->dfdux.middleRows<3>(ju).noalias() += w * Ju.transpose() * Jx;
+    // Jx is zero but in the momentum (0..5), the base orientation (9..11) and the leg's joints
+    // (CentroidalModel::CalcKinematics): the Gauss-Newton blocks of those columns only.
+    Eigen::Matrix<double, 3, 12> Jc;
+    Jc << Jx.middleCols<6>(idx::kLinearMomentum), Jx.middleCols<3>(idx::kBaseEuler),
+        Jx.middleCols<3>(jq);
+    const Eigen::Matrix<double, 12, 3> wJct = w * Jc.transpose();
+    const Eigen::Matrix<double, 12, 12> G = wJct.lazyProduct(Jc);
+    const Eigen::Matrix<double, 3, 12> Gu = (w * Ju.transpose()).lazyProduct(Jc);
+    constexpr int m = idx::kLinearMomentum;
+    constexpr int e = idx::kBaseEuler;
+    Eigen::Matrix<double, kStateDim, kStateDim>& H = approx->dfdxx;
+    H.block<6, 6>(m, m) += G.block<6, 6>(0, 0);
+    H.block<6, 3>(m, e) += G.block<6, 3>(0, 6);
+    H.block<6, 3>(m, jq) += G.block<6, 3>(0, 9);
+    H.block<3, 6>(e, m) += G.block<3, 6>(6, 0);
+    H.block<3, 3>(e, e) += G.block<3, 3>(6, 6);
+    H.block<3, 3>(e, jq) += G.block<3, 3>(6, 9);
+    H.block<3, 6>(jq, m) += G.block<3, 6>(9, 0);
+    H.block<3, 3>(jq, e) += G.block<3, 3>(9, 6);
+    H.block<3, 3>(jq, jq) += G.block<3, 3>(9, 9);
+    approx->dfdux.block<3, 6>(ju, m) += Gu.leftCols<6>();
+    approx->dfdux.block<3, 3>(ju, e) += Gu.middleCols<3>(6);
+    approx->dfdux.block<3, 3>(ju, jq) += Gu.rightCols<3>();
     approx->dfduu.block<3, 3>(ju, ju).noalias() += w * Ju.transpose() * Ju;
   }
 }
@@ -226,23 +248,29 @@ void FrictionConeConstraint::Calc(const NodeContext& node, bool jacobians,
 
 void FrictionConeConstraint::AddBarrierApproximation(const NodeContext& node,
                                                      const RelaxedBarrier& barrier, double scale,
-                                                     ConstraintValues* scratch,
+                                                     ConstraintValues*,
                                                      CostApproximation* approx) const {
-  ConstraintTerm::AddBarrierApproximation(node, barrier, scale, scratch, approx);
-  int r = 0;
+  // Each row depends on one foot's force only: 3x3 blocks instead of the default's full rows.
   for (int leg = 0; leg < kNumFeet; ++leg) {
     const auto l = static_cast<std::size_t>(leg);
     if (!node.params.contact[l]) continue;
     const Vector3& n = node.params.normal_W[l];
     const Vector3 f = node.u.segment<3>(idx::Force(leg));
-    const Vector3 f_t = f - n.dot(f) * n;
+    const double f_n = n.dot(f);
+    const Vector3 f_t = f - f_n * n;
     const double root = std::sqrt(f_t.squaredNorm() + eps_);
+    const double h = mu_c_ * f_n - root;
+    // d|f_t|/df = f_t / root since f_t = (I - n n') f and (I - n n') f_t = f_t.
+    const Vector3 dh = mu_c_ * n - f_t / root;
+    const double d1 = scale * barrier.Derivative(h);
+    const double d2 = scale * barrier.SecondDerivative(h);
     // d2h/df2 = -(P / root - f_t f_t' / root^3), P = I - n n'.
     const Matrix3 P = Matrix3::Identity() - n * n.transpose();
     const Matrix3 d2h = -(P / root - f_t * f_t.transpose() / (root * root * root));
     const int c = idx::Force(leg);
-    approx->dfduu.block<3, 3>(c, c) += scale * barrier.Derivative(scratch->value(r)) * d2h;
-    ++r;
+    approx->value += scale * barrier.Value(h);
+    approx->dfdu.segment<3>(c) += d1 * dh;
+    approx->dfduu.block<3, 3>(c, c) += d2 * dh * dh.transpose() + d1 * d2h;
   }
 }
 
@@ -269,6 +297,22 @@ void ContactForceLimitConstraint::Calc(const NodeContext& node, bool jacobians,
     ++r;
   }
   out->rows = r;
+}
+
+void ContactForceLimitConstraint::AddBarrierApproximation(const NodeContext& node,
+                                                          const RelaxedBarrier& barrier,
+                                                          double scale, ConstraintValues*,
+                                                          CostApproximation* approx) const {
+  for (int leg = 0; leg < kNumFeet; ++leg) {
+    const auto l = static_cast<std::size_t>(leg);
+    if (!node.params.contact[l]) continue;
+    const Vector3& n = node.params.normal_W[l];
+    const double h = f_max_ - n.dot(node.u.segment<3>(idx::Force(leg)));
+    const int c = idx::Force(leg);
+    approx->value += scale * barrier.Value(h);
+    approx->dfdu.segment<3>(c) -= scale * barrier.Derivative(h) * n;
+    approx->dfduu.block<3, 3>(c, c) += scale * barrier.SecondDerivative(h) * n * n.transpose();
+  }
 }
 
 JointPositionLimitConstraint::JointPositionLimitConstraint(std::string name, const Vector12& lower,

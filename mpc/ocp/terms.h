@@ -151,6 +151,9 @@ class ContactForceLimitConstraint final : public ConstraintTerm {
   int CalcNumRows(const NodeParams& params) const override;
   void Calc(const NodeContext& node, bool jacobians, ConstraintValues* out) const override;
   bool depends_on_state() const override { return false; }
+  /// One 3x3 block per stance foot.
+  void AddBarrierApproximation(const NodeContext& node, const RelaxedBarrier& barrier, double scale,
+                               ConstraintValues* scratch, CostApproximation* approx) const override;
 
  private:
   double f_max_;

@@ -289,6 +289,56 @@ TEST_F(OcpDerivativesTest, EveryBarrierGradientMatchesFiniteDifferences) {
   }
 }
 
+// The terms whose Hessians are assembled block by block (for speed) against a dense form: the foot
+// velocity cost's Gauss-Newton Hessian is J'J of the full Jacobians; the friction cone's and the
+// force limit's barrier Hessians (input-only terms) are their exact Hessians, so differences of
+// their gradients.
+TEST_F(OcpDerivativesTest, BlockwiseHessiansMatchTheirDenseForms) {
+  const OptimalControlProblem p = MakeLocomotionProblem(AliengoCentroidal(), testing::TestMpcConfig());
+  NodeKinematics kin;
+  AliengoCentroidal().CalcKinematics(x_, u_, true, &kin);
+  const CostTerm& velocity = *p.FindCost(term_names::kFootVelocityTracking);
+  CostApproximation approx;
+  approx.SetZero();
+  velocity.AddQuadraticApproximation({params_, x_, u_, kin}, 0.7, &approx);
+  Eigen::Matrix<double, 48, 48> H = Eigen::Matrix<double, 48, 48>::Zero();
+  for (std::size_t l = 0; l < 4; ++l) {
+    Eigen::Matrix<double, 3, 48> J;
+    J << kin.dv_WF_dx[l], kin.dv_WF_du[l];
+    H.noalias() += 0.7 * 5.0 * J.transpose() * J;  // w_foot_velocity of TestMpcConfig
+  }
+  EXPECT_LT((approx.dfdxx - H.topLeftCorner<24, 24>()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((approx.dfdux - H.bottomLeftCorner<24, 24>()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((approx.dfduu - H.bottomRightCorner<24, 24>()).cwiseAbs().maxCoeff(), 1e-9);
+
+  for (const auto name : {term_names::kFrictionCone, term_names::kContactForceLimits}) {
+    const ConstraintTerm& term = *p.FindInequality(name);
+    const RelaxedBarrier* barrier = nullptr;
+    for (const auto& s : p.inequalities) {
+      if (s.term.get() == &term) barrier = &s.barrier;
+    }
+    ASSERT_NE(barrier, nullptr);
+    const auto gradient = [&](const InputVector& u) {
+      NodeKinematics k;
+      AliengoCentroidal().CalcKinematics(x_, u, true, &k);
+      ConstraintValues scratch;
+      CostApproximation a;
+      a.SetZero();
+      term.AddBarrierApproximation({params_, x_, u, k}, *barrier, 0.5, &scratch, &a);
+      return InputVector(a.dfdu);
+    };
+    ConstraintValues scratch;
+    CostApproximation a;
+    a.SetZero();
+    term.AddBarrierApproximation({params_, x_, u_, kin}, *barrier, 0.5, &scratch, &a);
+    const Eigen::Matrix<double, 24, 24> numeric = NumericJacobian<24, 24>(gradient, u_);
+    const double scale = 1.0 + a.dfduu.cwiseAbs().maxCoeff();
+    EXPECT_LT((a.dfduu - numeric).cwiseAbs().maxCoeff(), 1e-5 * scale) << name;
+    EXPECT_TRUE(a.dfdxx.isZero(0.0)) << name;
+    EXPECT_TRUE(a.dfdux.isZero(0.0)) << name;
+  }
+}
+
 TEST(RelaxedBarrierTest, DerivativesMatchFiniteDifferencesOnBothBranches) {
   const RelaxedBarrier b(config::BarrierParams{0.7, 0.2});
   for (double h : {-1.0, 0.05, 0.19, 0.21, 3.0}) {
