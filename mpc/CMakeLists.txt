@@ -12,8 +12,10 @@ surefoot_add_library(mpc_ocp
 
 surefoot_add_library(mpc_sqp
   SOURCES
+    sqp/centroidal_lq_solver.cc
     sqp/policy.cc
     sqp/sqp_solver.cc
-  DEPS surefoot::mpc_ocp)
+    sqp/worker_pool.cc
+  DEPS surefoot::mpc_ocp Threads::Threads)
 add_subdirectory(to)
 add_subdirectory(walk)

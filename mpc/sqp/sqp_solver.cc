@@ -26,6 +26,16 @@ int NumStages(const config::MpcConfig& mpc) {
 
 bool AllFinite(const StateVector& v) { return v.allFinite(); }
 
+int CheckThreads(int threads) {
+  if (threads < 1 || threads > WorkerPool::kMaxThreads) {
+    std::ostringstream msg;
+    msg << "SqpSettings.threads = " << threads << " is out of range (allowed: 1.."
+        << WorkerPool::kMaxThreads << ")";
+    throw std::invalid_argument(msg.str());
+  }
+  return threads;
+}
+
 }  // namespace
 
 SqpSettings MakeSqpSettings(const config::MpcConfig& mpc) {
@@ -37,6 +47,7 @@ SqpSettings MakeSqpSettings(const config::MpcConfig& mpc) {
   }
   SqpSettings s;
   s.iterations = mpc.sqp_iterations;
+  s.threads = CheckThreads(mpc.sqp_threads);
   return s;
 }
 
@@ -67,7 +78,12 @@ SqpSolver::SqpSolver(const OptimalControlProblem& problem, const config::MpcConf
       u_trial_(u_),
       du_(u_),
       stages_(static_cast<std::size_t>(num_stages_)),
-      riccati_(num_stages_),
+      lq_(num_stages_, settings.lq_solver == LqSolverKind::kStructured),
+      pool_(CheckThreads(settings.threads)),
+      scratch_(static_cast<std::size_t>(settings.threads)),
+      stage_cost_(static_cast<std::size_t>(num_stages_ + 1), 0.0),
+      stage_defect_sq_(stage_cost_),
+      stage_equality_sq_(stage_cost_),
       policy_(num_stages_ + 1) {
   if (settings.iterations < 1) {
     std::ostringstream msg;
@@ -78,13 +94,10 @@ SqpSolver::SqpSolver(const OptimalControlProblem& problem, const config::MpcConf
 
 void SqpSolver::Initialize(double t0, const StateVector& x0) {
   const int n = num_stages_;
-  for (int k = 0; k <= n; ++k) {
+  pool_.Run(n + 1, [this, t0, &x0](int k, int) {
     const auto s = static_cast<std::size_t>(k);
     times_[s] = t0 + k * h_;
     problem_.plan.Sample(problem_.model, times_[s], &params_[s]);
-  }
-  for (int k = 0; k <= n; ++k) {
-    const auto s = static_cast<std::size_t>(k);
     if (has_solution_) {
       // Warm start: the previous solution shifted to the new times (held past its end).
       x_[s] = policy_.CalcState(times_[s]);
@@ -93,82 +106,107 @@ void SqpSolver::Initialize(double t0, const StateVector& x0) {
       x_[s] = x0;
       u_[s] = params_[s].u_ref;
     }
-  }
+  });
   x_[0] = x0;
   u_[static_cast<std::size_t>(n)].setZero();
 }
 
-SqpSolver::Performance SqpSolver::Linearize() {
-  const int n = num_stages_;
+void SqpSolver::LinearizeStage(int k, Scratch* scratch) {
+  const auto s = static_cast<std::size_t>(k);
+  NodeKinematics& kin = scratch->kin;
+  CostApproximation& cost = scratch->cost;
+  if (k == num_stages_) {
+    const InputVector zero_u = InputVector::Zero();
+    problem_.model.CalcKinematics(x_[s], zero_u, true, &kin);
+    const NodeContext final_node{params_[s], x_[s], zero_u, kin};
+    cost.SetZero();
+    AddFinalCostApproximation(problem_, final_node, &cost);
+    stage_cost_[s] = cost.value;
+    terminal_.Q = cost.dfdxx;
+    terminal_.q = cost.dfdx;
+    return;
+  }
+  const StateVector& x = x_[s];
+  const InputVector& u = u_[s];
+  LqStage<kStateDim, kInputDim>& st = stages_[s];
+  problem_.model.CalcKinematics(x, u, true, &kin);
+  const NodeContext node{params_[s], x, u, kin};
+  // Dynamics: x+ = x + h f(x, u); the defect is b.
+  const StateVector f = problem_.model.CalcFlowMap(u, kin);
+  problem_.model.CalcFlowMapDerivatives(x, u, kin, &st.A, &st.B);
+  st.A *= h_;
+  st.A.diagonal().array() += 1.0;
+  st.B *= h_;
+  st.b = x + h_ * f - x_[s + 1];
+  stage_defect_sq_[s] = st.b.squaredNorm();
+  // Cost, integrated over the stage.
+  cost.SetZero();
+  AddRunningCostApproximation(problem_, node, h_, &scratch->ws, &cost);
+  stage_cost_[s] = cost.value;
+  st.Q = cost.dfdxx;
+  st.S = cost.dfdux;
+  st.R = cost.dfduu;
+  st.q = cost.dfdx;
+  st.r = cost.dfdu;
+  // Equalities C dx + D du + e = 0.
+  ConstraintValues& eq = scratch->eq;
+  CalcEqualityConstraints(problem_, node, true, &scratch->ws, &eq);
+  st.nc = eq.rows;
+  st.C.topRows(eq.rows) = eq.dhdx.topRows(eq.rows);
+  st.D.topRows(eq.rows) = eq.dhdu.topRows(eq.rows);
+  st.e.head(eq.rows) = eq.value.head(eq.rows);
+  stage_equality_sq_[s] = eq.value.head(eq.rows).squaredNorm();
+}
+
+void SqpSolver::EvaluateStage(int k, const std::vector<StateVector>& x,
+                              const std::vector<InputVector>& u, Scratch* scratch) {
+  const auto s = static_cast<std::size_t>(k);
+  NodeKinematics& kin = scratch->kin;
+  if (k == num_stages_) {
+    const InputVector zero_u = InputVector::Zero();
+    problem_.model.CalcKinematics(x[s], zero_u, false, &kin);
+    const NodeContext final_node{params_[s], x[s], zero_u, kin};
+    stage_cost_[s] = CalcFinalCost(problem_, final_node);
+    return;
+  }
+  problem_.model.CalcKinematics(x[s], u[s], false, &kin);
+  const NodeContext node{params_[s], x[s], u[s], kin};
+  const StateVector f = problem_.model.CalcFlowMap(u[s], kin);
+  stage_defect_sq_[s] = (x[s] + h_ * f - x[s + 1]).squaredNorm();
+  stage_cost_[s] = h_ * CalcRunningCost(problem_, node, &scratch->ws);
+  ConstraintValues& eq = scratch->eq;
+  CalcEqualityConstraints(problem_, node, false, &scratch->ws, &eq);
+  stage_equality_sq_[s] = eq.value.head(eq.rows).squaredNorm();
+}
+
+SqpSolver::Performance SqpSolver::SumStages() const {
+  // In stage order whatever the thread count, so that the result does not depend on it.
   Performance perf;
   double violation_sq = 0.0;
-  const InputVector zero_u = InputVector::Zero();
-  for (int k = 0; k < n; ++k) {
+  for (int k = 0; k < num_stages_; ++k) {
     const auto s = static_cast<std::size_t>(k);
-    const StateVector& x = x_[s];
-    const InputVector& u = u_[s];
-    LqStage<kStateDim, kInputDim>& st = stages_[s];
-    problem_.model.CalcKinematics(x, u, true, &kin_);
-    const NodeContext node{params_[s], x, u, kin_};
-    // Dynamics: x+ = x + h f(x, u); the defect is b.
-    const StateVector f = problem_.model.CalcFlowMap(u, kin_);
-    problem_.model.CalcFlowMapDerivatives(x, u, kin_, &st.A, &st.B);
-    st.A *= h_;
-    st.A.diagonal().array() += 1.0;
-    st.B *= h_;
-    st.b = x + h_ * f - x_[s + 1];
-    violation_sq += st.b.squaredNorm();
-    // Cost, integrated over the stage.
-    cost_.SetZero();
-    AddRunningCostApproximation(problem_, node, h_, &ws_, &cost_);
-    perf.cost += cost_.value;
-    st.Q = cost_.dfdxx;
-    st.S = cost_.dfdux;
-    st.R = cost_.dfduu;
-    st.q = cost_.dfdx;
-    st.r = cost_.dfdu;
-    // Equalities C dx + D du + e = 0.
-    CalcEqualityConstraints(problem_, node, true, &ws_, &eq_);
-    st.nc = eq_.rows;
-    st.C.topRows(eq_.rows) = eq_.dhdx.topRows(eq_.rows);
-    st.D.topRows(eq_.rows) = eq_.dhdu.topRows(eq_.rows);
-    st.e.head(eq_.rows) = eq_.value.head(eq_.rows);
-    violation_sq += eq_.value.head(eq_.rows).squaredNorm();
+    violation_sq += stage_defect_sq_[s];
+    perf.cost += stage_cost_[s];
+    violation_sq += stage_equality_sq_[s];
   }
-  const auto sn = static_cast<std::size_t>(n);
-  problem_.model.CalcKinematics(x_[sn], zero_u, true, &kin_);
-  const NodeContext final_node{params_[sn], x_[sn], zero_u, kin_};
-  cost_.SetZero();
-  AddFinalCostApproximation(problem_, final_node, &cost_);
-  perf.cost += cost_.value;
-  terminal_.Q = cost_.dfdxx;
-  terminal_.q = cost_.dfdx;
+  perf.cost += stage_cost_[static_cast<std::size_t>(num_stages_)];
   perf.violation = std::sqrt(violation_sq);
   return perf;
 }
 
+SqpSolver::Performance SqpSolver::Linearize() {
+  pool_.Run(num_stages_ + 1, [this](int k, int thread) {
+    LinearizeStage(k, &scratch_[static_cast<std::size_t>(thread)]);
+  });
+  return SumStages();
+}
+
 SqpSolver::Performance SqpSolver::Evaluate(const std::vector<StateVector>& x,
                                            const std::vector<InputVector>& u) {
-  const int n = num_stages_;
-  Performance perf;
-  double violation_sq = 0.0;
-  const InputVector zero_u = InputVector::Zero();
-  for (int k = 0; k < n; ++k) {
-    const auto s = static_cast<std::size_t>(k);
-    problem_.model.CalcKinematics(x[s], u[s], false, &kin_);
-    const NodeContext node{params_[s], x[s], u[s], kin_};
-    const StateVector f = problem_.model.CalcFlowMap(u[s], kin_);
-    violation_sq += (x[s] + h_ * f - x[s + 1]).squaredNorm();
-    perf.cost += h_ * CalcRunningCost(problem_, node, &ws_);
-    CalcEqualityConstraints(problem_, node, false, &ws_, &eq_);
-    violation_sq += eq_.value.head(eq_.rows).squaredNorm();
-  }
-  const auto sn = static_cast<std::size_t>(n);
-  problem_.model.CalcKinematics(x[sn], zero_u, false, &kin_);
-  const NodeContext final_node{params_[sn], x[sn], zero_u, kin_};
-  perf.cost += CalcFinalCost(problem_, final_node);
-  perf.violation = std::sqrt(violation_sq);
-  return perf;
+  pool_.Run(num_stages_ + 1, [this, &x, &u](int k, int thread) {
+    EvaluateStage(k, x, u, &scratch_[static_cast<std::size_t>(thread)]);
+  });
+  return SumStages();
 }
 
 bool SqpSolver::AcceptStep(const Performance& baseline, const Performance& trial,
@@ -197,7 +235,7 @@ SqpStatus SqpSolver::Solve(double t0, const StateVector& x0) {
       break;
     }
     const StateVector dx0 = StateVector::Zero();  // x_0 is set to x0 by Initialize
-    const LqStatus lq = riccati_.Solve(stages_.data(), terminal_, dx0, dx_.data(), du_.data());
+    const LqStatus lq = lq_.Solve(stages_.data(), terminal_, dx0, dx_.data(), du_.data());
     if (lq != LqStatus::kOk) {
       status = SqpStatus::kQpFailed;
       break;

@@ -17,10 +17,18 @@
 
 #include "config/controller_config.h"
 #include "mpc/ocp/problem.h"
+#include "mpc/sqp/centroidal_lq_solver.h"
 #include "mpc/sqp/policy.h"
 #include "mpc/sqp/riccati.h"
+#include "mpc/sqp/worker_pool.h"
 
 namespace surefoot::mpc {
+
+/// Which solver the LQ subproblem goes to: the same solution either way (up to round-off).
+enum class LqSolverKind {
+  kStructured,  ///< CentroidalLqSolver: exploits the centroidal model's structure (default)
+  kGeneric,     ///< RiccatiSolver: dense, any structure (kept for comparisons and benchmarks)
+};
 
 struct SqpSettings {
   int iterations = 1;             ///< SQP iterations per Solve (MpcConfig::sqp_iterations)
@@ -33,6 +41,10 @@ struct SqpSettings {
   double armijo_factor = 1e-4;
   double cost_tolerance = 1e-6;   ///< convergence: cost change below this, violation < g_min
   double step_tolerance = 1e-6;   ///< convergence: |dx| and |du| (max norms) below this
+  LqSolverKind lq_solver = LqSolverKind::kStructured;
+  /// Threads that linearise and evaluate the stages (MpcConfig::sqp_threads), the calling thread
+  /// included: 1..WorkerPool::kMaxThreads. The result does not depend on it.
+  int threads = 1;
 };
 
 /// Settings with the iteration count of `mpc`. Throws std::invalid_argument naming the field and
@@ -81,6 +93,8 @@ class SqpSolver {
   const SqpInfo& info() const { return info_; }
   int num_stages() const { return num_stages_; }
   double stage_duration() const { return h_; }
+  /// The LQ solver (whether its last solve used the structured recursion, for tests).
+  const CentroidalLqSolver& lq_solver() const { return lq_; }
   /// Forget the warm start (the next Solve starts from x0 and the reference inputs).
   void Reset() { has_solution_ = false; }
 
@@ -90,8 +104,20 @@ class SqpSolver {
     double violation = 0.0;
   };
   void Initialize(double t0, const StateVector& x0);
+  // One thread's scratch for the per-stage work.
+  struct Scratch {
+    NodeKinematics kin;
+    NodeWorkspace ws;
+    CostApproximation cost;
+    ConstraintValues eq;
+  };
   Performance Linearize();
   Performance Evaluate(const std::vector<StateVector>& x, const std::vector<InputVector>& u);
+  // Stage k's (k = num_stages: the terminal node's) share of Linearize / Evaluate.
+  void LinearizeStage(int k, Scratch* scratch);
+  void EvaluateStage(int k, const std::vector<StateVector>& x, const std::vector<InputVector>& u,
+                     Scratch* scratch);
+  Performance SumStages() const;
   bool AcceptStep(const Performance& baseline, const Performance& trial, double armijo) const;
 
   const OptimalControlProblem& problem_;
@@ -106,11 +132,10 @@ class SqpSolver {
   std::vector<InputVector> u_, u_trial_, du_;
   std::vector<LqStage<kStateDim, kInputDim>> stages_;
   LqTerminal<kStateDim> terminal_;
-  RiccatiSolver<kStateDim, kInputDim> riccati_;
-  NodeKinematics kin_;
-  NodeWorkspace ws_;
-  CostApproximation cost_;
-  ConstraintValues eq_;
+  CentroidalLqSolver lq_;
+  WorkerPool pool_;
+  std::vector<Scratch> scratch_;  // one per thread of the pool
+  std::vector<double> stage_cost_, stage_defect_sq_, stage_equality_sq_;
   Policy policy_;
   SqpInfo info_;
 };

@@ -99,6 +99,34 @@ TEST(SqpNoAllocationTest, SolveAllocatesNothingAfterConstruction) {
   EXPECT_EQ(g_mallocs.load(), 0);
 }
 
+// With a worker thread linearising half the stages: the pool's hand-off allocates nothing either.
+TEST(SqpNoAllocationTest, SolveWithTwoThreadsAllocatesNothingAfterConstruction) {
+  const config::MpcConfig mpc = testing::TestMpcConfig();
+  OptimalControlProblem problem = MakeLocomotionProblem(testing::AliengoCentroidal(), mpc);
+  StateVector x = testing::NominalStandingState();
+  config::GaitConfig gait;
+  CrawlRequest request;
+  request.base_displacement_B = Vector3(0.1, 0.0, 0.0);
+  problem.plan = MakeCrawlPlan(testing::AliengoCentroidal(), x, 0.0, gait, request);
+  SqpSettings settings;
+  settings.iterations = 2;
+  settings.threads = 2;
+  SqpSolver solver(problem, mpc, settings);
+  g_news = 0;
+  g_mallocs = 0;
+  g_counting = true;
+  int usable = 0;
+  for (int i = 0; i < 40; ++i) {
+    const double t = 0.05 * i;
+    usable += IsUsable(solver.Solve(t, x)) ? 1 : 0;
+    x = solver.policy().CalcState(t + 0.05);
+  }
+  g_counting = false;
+  EXPECT_EQ(usable, 40);
+  EXPECT_EQ(g_news.load(), 0);
+  EXPECT_EQ(g_mallocs.load(), 0);
+}
+
 TEST(SqpNoAllocationTest, TheCounterSeesEigenHeapAllocations) {
   g_counting = true;
   Eigen::MatrixXd m(30, 30);
