@@ -32,6 +32,11 @@ mpc:
                               # (CalcMpcIntervalCount in config/controller_config.h).
   sqp_iterations: 1           # SQP iterations per MPC call (real-time iteration), integer
                               # [1, 50]. OCS2 runtimeMaxNumIterations.
+  sqp_threads: 1              # threads that linearise the SQP's stages, the mpc thread included,
+                              # integer [1, 16]. The workers inherit the scheduling of the
+                              # thread that builds the controller (in surefootd the main thread:
+                              # not SCHED_FIFO, not pinned), so more than one helps only where a
+                              # core is idle. OCS2 nThreads.
   friction_coefficient: 0.5   # mu_c of the friction cone, (0, 2]. Paper II-B.5.
   support_polygon_margin_m: 0.02  # alpha, inward offset of the support polygon, m, [0, 0.2].
                                   # Paper II-C eq. (support polygon); value: project.

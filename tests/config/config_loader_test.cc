@@ -222,6 +222,18 @@ TEST_F(ConfigLoaderTest, OutOfRangeIsRefused) {
                 "mpc.friction_coefficient: out of range: got 2.5, allowed (0, 2]");
 }
 
+// The SQP's thread count: 1 as shipped, an integer in [1, 16].
+TEST_F(ConfigLoaderTest, SqpThreadsOutOfRangeIsRefused) {
+  EXPECT_EQ(LoadControllerConfig(kConfigDir / "controller.yaml").mpc.sqp_threads, 1);
+  for (const std::string bad : {"0", "17"}) {
+    const std::string text =
+        Replace(controller_text_, "sqp_threads: 1 ", "sqp_threads: " + bad + " ");
+    EXPECT_EQ(ControllerError(text),
+              ControllerPrefix(LineOf(text, "sqp_threads: " + bad)) +
+                  "mpc.sqp_threads: out of range: got " + bad + ", allowed [1, 16]");
+  }
+}
+
 TEST_F(ConfigLoaderTest, NanIsRefused) {
   const std::string text = Replace(controller_text_, "mu: 100.0", "mu: .nan");
   EXPECT_EQ(ControllerError(text),
