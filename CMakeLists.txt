@@ -15,6 +15,8 @@ option(SUREFOOT_WERROR "Treat compiler warnings as errors (CI sets this)" OFF)
 option(SUREFOOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SUREFOOT_BUILD_TESTS "Build the unit and integration tests" ON)
 option(SUREFOOT_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
+option(SUREFOOT_NATIVE "Compile for this machine's CPU (-march=native); never for binaries that \
+must run elsewhere (the vcan VM's CPU lacks AVX-512)" OFF)
 
 # Warnings apply to the project's own targets only (see surefoot_target_defaults).
 set(SUREFOOT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wconversion
@@ -26,7 +28,11 @@ if(SUREFOOT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
-# No -march=native: test binaries also run inside a TCG virtual machine whose CPU lacks AVX-512.
+# No -march=native by default: test binaries also run inside a TCG virtual machine whose CPU lacks
+# AVX-512. SUREFOOT_NATIVE (preset release-native) opts in, for benchmarks on this machine.
+if(SUREFOOT_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
