@@ -1,14 +1,17 @@
 // One SQP iteration of the MPC on the paper's crawl problem (1.0 s horizon, dt 0.015 s: 67
 // stages), as the 100 Hz loop runs it: real-time iterations along a closed-loop crawl stride on
-// the model, each warm-started from the previous one. Records every call's wall time and its
-// thread CPU time (the honest "one core" figure on a shared machine, where other processes'
-// time lands in the wall time) and reports their median and p99 (target p99 <= 5 ms).
+// the model, each warm-started from the previous one, with 1 and 2 threads (SqpSettings::threads)
+// and, side by side, with the generic dense LQ solver the structured one replaced. Records every
+// call's wall time and its thread CPU time (the honest "one core" figure on a shared machine,
+// where other processes' time lands in the wall time; with 2 threads the worker's share is only
+// in the wall time) and reports their median and p99.
 //   build/release/bench/bench_mpc --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 // (each repetition reports the median and p99 of its own calls as counters; the aggregates are
 // their median, mean and spread over the repetitions).
 //
 // The Ipopt part (mpc/to): the same 67-stage problem solved to convergence by Ipopt with the
-// inequalities as the SQP's relaxed barriers (the same NLP), for the ratio to one SQP iteration;
+// inequalities as the SQP's relaxed barriers (the same NLP), and its ratio to one SQP iteration
+// (counter ratio_to_sqp_iteration: CPU medians, the SQP's measured in the same run);
 // and the full-stride TO (4.0 s, target 10 cm ahead, hard inequalities) at TO time steps of
 // 100, 50 and 15 ms, with Ipopt's iteration count and the NLP's size.
 //   build/release/bench/bench_mpc --benchmark_filter='Ipopt|StrideTo'
@@ -17,6 +20,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -44,48 +48,95 @@ double Quantile(const std::vector<double>& sorted, double q) {
   return sorted[std::min(sorted.size() - 1, i)];
 }
 
-void BM_SqpIterationCrawl(benchmark::State& state) {
-  const config::MpcConfig mpc = testing::TestMpcConfig();
-  OptimalControlProblem problem = MakeLocomotionProblem(testing::AliengoCentroidal(), mpc);
-  const StateVector x_start = testing::NominalStandingState();
-  config::GaitConfig gait;
-  CrawlRequest request;
-  request.first_leg = 0;
-  request.base_displacement_B = Vector3(gait.target_distance_m, 0.0, 0.0);
-  problem.plan = MakeCrawlPlan(testing::AliengoCentroidal(), x_start, 0.0, gait, request);
-  SqpSettings settings = MakeSqpSettings(mpc);
-  settings.iterations = 1;
-  SqpSolver solver(problem, mpc, settings);
+// The crawl problem of the MPC: stride from FR, 10 cm ahead, from the nominal stance.
+struct CrawlSqp {
+  explicit CrawlSqp(int threads, LqSolverKind lq)
+      : mpc(testing::TestMpcConfig()),
+        problem(MakeLocomotionProblem(testing::AliengoCentroidal(), mpc)),
+        x_start(testing::NominalStandingState()) {
+    config::GaitConfig gait;
+    CrawlRequest request;
+    request.first_leg = 0;
+    request.base_displacement_B = Vector3(gait.target_distance_m, 0.0, 0.0);
+    problem.plan = MakeCrawlPlan(testing::AliengoCentroidal(), x_start, 0.0, gait, request);
+    SqpSettings settings = MakeSqpSettings(mpc);
+    settings.iterations = 1;
+    settings.threads = threads;
+    settings.lq_solver = lq;
+    solver = std::make_unique<SqpSolver>(problem, mpc, settings);
+    x = x_start;
+  }
+  // One real-time iteration at the next 100 Hz tick, closed loop on the policy; the stride
+  // starts again after 4 s.
+  SqpStatus Step() {
+    const double t = step * kDt;
+    const SqpStatus status = solver->Solve(t, x);
+    x = solver->policy().CalcState(t + kDt);
+    if (++step == kStrideSteps) {
+      step = 0;
+      x = x_start;
+      solver->Reset();
+    }
+    return status;
+  }
+
+  config::MpcConfig mpc;
+  OptimalControlProblem problem;
+  StateVector x_start;
+  StateVector x;
+  std::unique_ptr<SqpSolver> solver;
+  int step = 0;
+};
+
+// Median of the thread CPU time of `calls` iterations along the crawl (one thread, structured LQ).
+double MeasureSqpCpuMedianMs(int calls) {
+  CrawlSqp crawl(1, LqSolverKind::kStructured);
+  std::vector<double> cpu_ms;
+  for (int i = 0; i < calls; ++i) {
+    const double begin = ThreadCpuMs();
+    benchmark::DoNotOptimize(crawl.Step());
+    cpu_ms.push_back(ThreadCpuMs() - begin);
+  }
+  std::sort(cpu_ms.begin(), cpu_ms.end());
+  return Quantile(cpu_ms, 0.5);
+}
+
+void RunSqpIterationCrawl(benchmark::State& state, LqSolverKind lq) {
+  CrawlSqp crawl(static_cast<int>(state.range(0)), lq);
   std::vector<double> wall_ms, cpu_ms;
   wall_ms.reserve(1 << 20);
   cpu_ms.reserve(1 << 20);
-  StateVector x = x_start;
-  int step = 0;
   for (auto _ : state) {
-    const double t = step * kDt;
     const double cpu_begin = ThreadCpuMs();
     const auto begin = std::chrono::steady_clock::now();
-    const SqpStatus status = solver.Solve(t, x);
+    const SqpStatus status = crawl.Step();
     const auto end = std::chrono::steady_clock::now();
     cpu_ms.push_back(ThreadCpuMs() - cpu_begin);
     benchmark::DoNotOptimize(status);
     wall_ms.push_back(std::chrono::duration<double, std::milli>(end - begin).count());
-    x = solver.policy().CalcState(t + kDt);
-    if (++step == kStrideSteps) {  // start the stride again
-      step = 0;
-      x = x_start;
-      solver.Reset();
-    }
   }
   std::sort(wall_ms.begin(), wall_ms.end());
   std::sort(cpu_ms.begin(), cpu_ms.end());
   state.counters["median_ms"] = Quantile(wall_ms, 0.5);
   state.counters["p99_ms"] = Quantile(wall_ms, 0.99);
+  // The calling thread's CPU time only: with threads > 1 the workers' share is not in it.
   state.counters["cpu_median_ms"] = Quantile(cpu_ms, 0.5);
   state.counters["cpu_p99_ms"] = Quantile(cpu_ms, 0.99);
-  state.counters["stages"] = solver.num_stages();
+  state.counters["stages"] = crawl.solver->num_stages();
 }
-BENCHMARK(BM_SqpIterationCrawl)->Unit(benchmark::kMillisecond)->MinTime(4.0);
+
+// The SQP as it runs in the mpc loop (structured LQ solver), with state.range(0) threads.
+void BM_SqpIterationCrawl(benchmark::State& state) {
+  RunSqpIterationCrawl(state, LqSolverKind::kStructured);
+}
+BENCHMARK(BM_SqpIterationCrawl)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(4.0);
+
+// The same with the generic dense Riccati recursion (RiccatiSolver) for the LQ subproblem: the
+// LQ solver this one replaced, side by side.
+void BM_SqpIterationCrawlGenericLq(benchmark::State& state) {
+  RunSqpIterationCrawl(state, LqSolverKind::kGeneric);
+}
+BENCHMARK(BM_SqpIterationCrawlGenericLq)->ArgName("threads")->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(4.0);
 
 // ---- mpc/to: Ipopt ------------------------------------------------------------------------------
 
@@ -149,6 +200,12 @@ void BM_IpoptMpcProblem(benchmark::State& state) {
   settings.dt_s = mpc.dt_s;
   settings.inequalities.hard = false;
   RunIpoptSolves(state, problem, x_start, settings);
+  // The ratio to one SQP iteration on the same machine, measured here so that it is of one run.
+  if (state.counters.count("cpu_median_ms") != 0) {
+    const double sqp_ms = MeasureSqpCpuMedianMs(800);
+    state.counters["sqp_cpu_median_ms"] = sqp_ms;
+    state.counters["ratio_to_sqp_iteration"] = state.counters["cpu_median_ms"] / sqp_ms;
+  }
 }
 BENCHMARK(BM_IpoptMpcProblem)->Unit(benchmark::kMillisecond)->MinTime(4.0);
 
