@@ -13,6 +13,7 @@ endif()
 
 option(SUREFOOT_WERROR "Treat compiler warnings as errors (CI sets this)" OFF)
 option(SUREFOOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SUREFOOT_SANITIZE_THREAD "Build with ThreadSanitizer (not with SUREFOOT_SANITIZE)" OFF)
 option(SUREFOOT_BUILD_TESTS "Build the unit and integration tests" ON)
 option(SUREFOOT_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
 option(SUREFOOT_NATIVE "Compile for this machine's CPU (-march=native); never for binaries that \
@@ -27,6 +28,13 @@ endif()
 if(SUREFOOT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(SUREFOOT_SANITIZE_THREAD)
+  if(SUREFOOT_SANITIZE)
+    message(FATAL_ERROR "SUREFOOT_SANITIZE_THREAD and SUREFOOT_SANITIZE exclude each other")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 # No -march=native by default: test binaries also run inside a TCG virtual machine whose CPU lacks
 # AVX-512. SUREFOOT_NATIVE (preset release-native) opts in, for benchmarks on this machine.
@@ -60,7 +68,7 @@ endif()
 set(SUREFOOT_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 set(SUREFOOT_CONFIG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/config)
 
-# Libraries in dependency order (ARCHITECTURE.md): a folder takes part once it holds code.
+# Libraries in dependency order (docs/architecture.md): a folder takes part once it holds code.
 foreach(part config model hal estimation terrain mpc wbc probing sim idl daemon client)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
@@ -71,6 +79,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/systemd/CMakeLists.txt)
 endif()
 if(SUREFOOT_BUILD_TESTS)
   add_subdirectory(tests)
+  add_subdirectory(fuzz)
 endif()
 if(SUREFOOT_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

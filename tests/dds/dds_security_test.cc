@@ -15,7 +15,7 @@
 
 #include "daemon/dds_bridge.h"
 #include "idl/dds_topics.h"
-#include "tests/dds/child_process.h"
+#include "tests/testing/child_process.h"
 #include "tests/dds/dds_test_env.h"
 #include "tests/dds/fake_robot.h"
 
@@ -260,7 +260,7 @@ class SecureSurefootctlTest : public SecurityTest {
 TEST_F(SecureSurefootctlTest, OperatorIdentityCommands) {
   const auto result = Ctl("operator", {"stand"});
   EXPECT_EQ(result.exit_code, 0) << result.out << result.err;
-  EXPECT_EQ(result.out, "stand: accepted: stand (mode was DAMPED)\n");
+  EXPECT_EQ(result.out, "stand: accepted: stand (mode now STANDING_UP)\n");
 }
 
 TEST_F(SecureSurefootctlTest, MonitorIdentityCannotCommand) {

@@ -25,6 +25,12 @@ surefoot_add_gtest(sim_world_test
   SOURCES world_test.cc motor_model_test.cc sensors_test.cc sim_config_test.cc
   DEPS surefoot::sim
   LABELS sim)
+# ---- collision geometry, trapped legs, falls (branch simgeom) ----
+surefoot_add_gtest(sim_geometry_test
+  SOURCES robot_geometry_test.cc run_judge_test.cc
+  DEPS surefoot::sim
+  LABELS sim)
+# ---- end simgeom ----
 # These run the daemon's controller assembly (sim/daemon_controller.h) on the ODE robot.
 surefoot_add_gtest(sim_robot_test
   SOURCES robot_sim_test.cc daemon_controller_test.cc
@@ -52,3 +58,11 @@ if(TARGET surefoot_sim_can)
     DEPS surefoot::sim_can surefoot::sim_daemon LABELS sim)
 endif()
 # ---- end hil2 ----
+
+# surefoot-sim's command line: run --help, emulate --help, a bad option.
+if(TARGET surefoot_sim_main)
+  add_test(NAME sim.surefoot_sim_help
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/surefoot_sim_help_test.sh $<TARGET_FILE:surefoot_sim_main>
+    WORKING_DIRECTORY ${SUREFOOT_SOURCE_ROOT})
+  set_tests_properties(sim.surefoot_sim_help PROPERTIES LABELS sim TIMEOUT 60)
+endif()
