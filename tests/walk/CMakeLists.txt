@@ -16,12 +16,14 @@ if(TARGET surefoot_wbc AND TARGET surefoot_mpc_walk)
       ${SUREFOOT_SOURCE_ROOT}/mpc/ocp/swing_trajectory.cc
       ${SUREFOOT_SOURCE_ROOT}/mpc/ocp/term.cc
       ${SUREFOOT_SOURCE_ROOT}/mpc/ocp/terms.cc
+      ${SUREFOOT_SOURCE_ROOT}/mpc/sqp/centroidal_lq_solver.cc
       ${SUREFOOT_SOURCE_ROOT}/mpc/sqp/policy.cc
       ${SUREFOOT_SOURCE_ROOT}/mpc/sqp/sqp_solver.cc
+      ${SUREFOOT_SOURCE_ROOT}/mpc/sqp/worker_pool.cc
       ${SUREFOOT_SOURCE_ROOT}/mpc/walk/crawl_walker.cc
       ${SUREFOOT_SOURCE_ROOT}/wbc/policy_reference.cc)
   surefoot_add_gtest(walk_no_alloc_test SOURCES walk_no_alloc_test.cc ${_walk_rt_sources}
-    DEPS surefoot::config Eigen3::Eigen urdfdom::urdfdom_model LABELS walk)
+    DEPS surefoot::config Eigen3::Eigen urdfdom::urdfdom_model Threads::Threads LABELS walk)
   target_compile_definitions(walk_no_alloc_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
   target_compile_options(walk_no_alloc_test PRIVATE -UNDEBUG)
 endif()
