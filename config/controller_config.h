@@ -69,6 +69,9 @@ struct ProbingConfig {
   // The motions of one leg's turn (probing/probing_machine.h); project values.
   double shift_duration_s = 1.0;       ///< base move into the other three legs' polygon, s
   double support_margin_m = 0.05;      ///< CoM distance inside that triangle the move aims for, m
+  /// While another leg is up, a stance foot carries at most this times the largest normal force
+  /// it held when it was probed (0: no limit).
+  double trusted_load_factor = 1.0;
   double swing_duration_s = 0.5;       ///< swing to a probing foothold, s
   double around_swing_duration_s = 0.4;  ///< step to a probe-around point (and back), s
   double around_step_height_m = 0.03;  ///< apex of that step, m
@@ -81,6 +84,9 @@ struct ProbingConfig {
   double leg_up_lift_m = 0.12;         ///< LEG_UP: foot this far above its nominal stance point, m
   double leg_up_duration_s = 0.4;      ///< time to lift it there, s
   double planning_timeout_s = 5.0;     ///< longest wait for the stride TO, s
+  /// A stance foot that gave way, once back on its previous safe foothold, takes its turn again
+  /// up to this many times per leg and stride; then (or with 0) the walk stops.
+  int stance_collapse_retakes = 0;
 };
 
 /// Noise figures (standard deviations) of the base state Kalman filter
@@ -98,11 +104,18 @@ struct BaseStateFilterConfig {
   double max_dt_s = 0.05;  ///< a longer gap between samples is treated as this, s
 };
 
+/// The gyro bias learned from the IMU's attitude (estimation/gyro_bias.h).
+struct GyroBiasConfig {
+  double window_s = 2.0;  ///< the attitude is compared with the integrated rate over this, s
+  double gain = 0.2;      ///< share of each window's residual taken into the bias, [0, 1]
+};
+
 struct EstimationConfig {
   double contact_force_threshold_n = 30.0;  ///< normal force that counts as contact
   int contact_samples = 3;                  ///< successive samples over the threshold
   double momentum_observer_gain = 50.0;     ///< 1/s
   BaseStateFilterConfig base_state;
+  GyroBiasConfig gyro_bias;
 };
 
 struct WbcConfig {

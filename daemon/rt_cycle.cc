@@ -27,6 +27,7 @@ void CopyProbingStatus(const probing::ProbingStatus& in, ProbingSnapshot* out) {
   Copy(in.f_probe_W, &out->f_probe_W);
   Copy(in.envelope_min_W, &out->envelope_min_W);
   Copy(in.envelope_max_W, &out->envelope_max_W);
+  out->trusted_load_n = in.trusted_load_n;
 }
 
 // The estimate as plain numbers, for the other threads and the state segment.
@@ -56,14 +57,6 @@ bool Upright(const hal::RobotState& measured) {
   const auto& q = measured.imu.quaternion_WB;  // (w, x, y, z)
   const double z_z = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);  // R_WB(2, 2)
   return z_z > 0.82;
-}
-
-// Whether any swing of `plan` is still to end after time t (s).
-bool HasSwingAfter(const mpc::Plan& plan, double t) {
-  for (int i = 0; i < plan.schedule.num_swings(); ++i) {
-    if (plan.schedule.swing(i).t_touchdown > t) return true;
-  }
-  return false;
 }
 
 // Throws if `pose` (named `field`) leaves the joint limits of `robot`.
@@ -241,8 +234,8 @@ void RtCycle::UpdateWalk(std::chrono::nanoseconds now) {
       EndWalk(false);  // the probing walk has stopped (its foot back on a safe foothold)
       return;
     }
-  } else if (state_.walk.stopping && !HasSwingAfter(solution->plan, t)) {
-    EndWalk(false);  // stopped: the plan has no swing left
+  } else if (state_.walk.stopping && solution->finished) {
+    EndWalk(false);  // stopped: the last swing is down and the base over the feet
     return;
   }
   // With the estimate: a swing foot that touches down a little early is put in stance.

@@ -55,7 +55,7 @@ struct ProbeReport {
   Vector3 p_target_WF = Vector3::Zero();  ///< where the foot was sent
   Vector3 p_WF = Vector3::Zero();  ///< where it made contact (the target when it made none)
   std::array<Vector3, kNumEnvelopeForces> envelope_W{};  ///< in the order pressed
-  /// Estimated foot force at the end of each hold (NaN for holds not reached).
+  /// Estimated foot force of each hold, averaged over its second half (NaN for holds not reached).
   std::array<Vector3, kNumEnvelopeForces> applied_W{};
   int forces_applied = 0;    ///< holds completed
   double displacement_m = 0.0;  ///< largest foot displacement from the contact while pressing
@@ -108,6 +108,12 @@ struct ProbingStatus {
   Vector3 f_probe_W = Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
   Vector3 envelope_min_W = Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
   Vector3 envelope_max_W = Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
+  /// What each foot's current foothold is trusted with: the largest normal force it held when
+  /// it was probed, N (+infinity: a foothold the walk started on). The trusted-load limit of
+  /// probing.trusted_load_factor is this times the factor.
+  std::array<double, kNumLegs> trusted_load_n{
+      std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+      std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   StopReason stop_reason = StopReason::kNone;
 };
 

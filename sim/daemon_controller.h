@@ -36,6 +36,13 @@
 
 namespace surefoot::sim {
 
+/// The walk that the daemon controller commands for `variant` (its probe and use_map flags; the
+/// direction is the scenario's): the one place that maps `surefoot-sim run --variant` (resolved
+/// by ResolveWalkVariant) to the daemon's walk. Throws VariantUnavailable ("unavailable: ...")
+/// for a variant this build cannot run: probe-map, until an elevation map reaches the
+/// controller in the simulator.
+daemon::WalkRequest WalkRequestOf(WalkVariant variant);
+
 /// An identity (non-copyable).
 class DaemonController final : public Controller {
  public:
@@ -111,7 +118,8 @@ class DaemonController final : public Controller {
   std::optional<daemon::LockStepScheduler> scheduler_;
 };
 
-/// The ControllerFactory of `surefoot-sim run` (--controller daemon): a DaemonController.
+/// The ControllerFactory of `surefoot-sim run` (--controller daemon): a DaemonController that
+/// walks as WalkRequestOf(context.variant) says (and throws what it throws).
 std::unique_ptr<Controller> MakeDaemonController(const ControllerContext& context);
 
 }  // namespace surefoot::sim

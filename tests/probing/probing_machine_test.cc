@@ -4,10 +4,12 @@
 #include "probing/probing_machine.h"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "model/support_polygon.h"
 #include "probing_rig.h"
 
 namespace surefoot::probing {
@@ -51,6 +53,8 @@ class PhaseLog {
 
 class ProbingMachineTest : public ::testing::Test {
  protected:
+  ProbingMachineTest() = default;
+  explicit ProbingMachineTest(const ProbingSettings& settings) : rig_(settings) {}
   // Steps the rig (logging) until `done` or the timeout; returns whether `done` held.
   template <typename Predicate>
   bool Run(Predicate done, double timeout_s) {
@@ -137,6 +141,25 @@ TEST_F(ProbingMachineTest, PressesTheEnvelopeInIncreasingNormalForceEachForItsHo
   }
   EXPECT_DOUBLE_EQ(m.forces[5].f_W.z(), 120.0);
   EXPECT_DOUBLE_EQ(m.forces[0].f_W.z(), 40.0);
+}
+
+// What a probe reports it applied, and so what the foothold is trusted with, is each hold's force
+// over the hold, not the sample at its end: there the force is already the next hold's, or after
+// the last (the heaviest) the released foot's.
+TEST_F(ProbingMachineTest, EachHoldReportsTheForceHeldOverItNotTheSampleAtItsEnd) {
+  rig_.press_follows_plan = true;
+  rig_.Start();
+  ASSERT_TRUE(Run([&] { return !log_.reports().empty(); }, 20.0));
+  const ProbeReport& r = log_.reports().front();
+  ASSERT_EQ(r.verdict, ProbeVerdict::kSafe);
+  ASSERT_EQ(r.forces_applied, kNumEnvelopeForces);
+  for (std::size_t i = 0; i < r.applied_W.size(); ++i) {
+    EXPECT_NEAR((r.applied_W[i] - r.envelope_W[i]).norm(), 0.0, 1e-9) << "hold " << i;
+  }
+  EXPECT_DOUBLE_EQ(r.applied_W.back().z(), 120.0);
+  // The foothold, once the leg is done, is trusted with the heaviest hold, not the release.
+  ASSERT_TRUE(RunTurn(kRL));
+  EXPECT_DOUBLE_EQ(rig_.machine().status().trusted_load_n[static_cast<std::size_t>(kRL)], 120.0);
 }
 
 TEST_F(ProbingMachineTest, SupportPolygonHoldsFromBeforeLiftOffUntilTheLegIsDone) {
@@ -313,6 +336,17 @@ TEST_F(ProbingMachineTest, ResponsesToEarlierRequestsAreIgnored) {
   EXPECT_EQ(rig_.machine().phase(kRL), LegPhase::kOpt);
 }
 
+// With a retake after a stance collapse (stance_collapse_retakes 1; the shipped 0 stops).
+class RetakeTest : public ProbingMachineTest {
+ protected:
+  RetakeTest() : ProbingMachineTest(OneRetake()) {}
+  static ProbingSettings OneRetake() {
+    ProbingSettings s = testing::RigSettings();
+    s.probing.stance_collapse_retakes = 1;
+    return s;
+  }
+};
+
 TEST_F(ProbingMachineTest, StanceFootGivingWayWhileAnotherLegProbesReturnsBothAndStops) {
   const Vector3 safe = rig_.feet()[kRL];
   const Vector3 fr = rig_.feet()[0];
@@ -329,6 +363,21 @@ TEST_F(ProbingMachineTest, StanceFootGivingWayWhileAnotherLegProbesReturnsBothAn
   EXPECT_EQ(rig_.machine().return_safe_count(), 2u);
 }
 
+// When a probed foothold gives way the base lurches and its position estimate jumps: every
+// estimated stance foot moves alike. That is no stance collapse (a collapse is a foot moving
+// against the others).
+TEST_F(ProbingMachineTest, StanceFeetMovingAlikeAreNoStanceCollapse) {
+  rig_.Start();
+  ASSERT_TRUE(Run([&] { return rig_.machine().phase(kRL) == LegPhase::kProbe; }, 10.0));
+  for (int leg = 0; leg < 4; ++leg) {
+    if (leg != kRL) rig_.DisplaceFoot(leg, Vector3(0.04, -0.02, -0.04));
+  }
+  ASSERT_TRUE(RunTurn(kRL));
+  EXPECT_EQ(log_.Count(EventKind::kStanceCollapse), 0);
+  EXPECT_EQ(rig_.machine().status().stop_reason, StopReason::kNone);
+  EXPECT_TRUE(rig_.machine().walking());
+}
+
 TEST_F(ProbingMachineTest, StanceCollapseSendsTheFootBackToItsPreviousSafeFoothold) {
   const Vector3 rl_before = rig_.feet()[kRL];
   rig_.Start();
@@ -340,6 +389,41 @@ TEST_F(ProbingMachineTest, StanceCollapseSendsTheFootBackToItsPreviousSafeFootho
   EXPECT_EQ(rig_.machine().status().stop_reason, StopReason::kStanceCollapse);
   EXPECT_LT((rig_.feet()[kRL] - rl_before).norm(), kContactTolerance);
   EXPECT_LT((rig_.machine().safe_footholds()[kRL] - rl_before).norm(), 1e-9);
+}
+
+// With a retake: FR's foothold drops while RL probes; RL goes back, then FR goes
+// back to its previous safe foothold, takes its turn again (probing anew), and the walk goes on
+// with RL's interrupted turn, then the rest of the stride.
+TEST_F(RetakeTest, StanceCollapseIsRetakenAndTheWalkGoesOn) {
+  rig_.Start();
+  ASSERT_TRUE(Run([&] { return rig_.machine().phase(kRL) == LegPhase::kProbe; }, 10.0));
+  rig_.DisplaceFoot(0, Vector3(0.0, 0.0, -0.05));  // FR's foothold drops
+  // FR retakes its turn: it probes again ...
+  ASSERT_TRUE(Run([&] { return rig_.machine().phase(0) == LegPhase::kProbe; }, 30.0));
+  EXPECT_EQ(rig_.machine().stance_retakes(), 1u);
+  EXPECT_EQ(rig_.machine().status().stop_reason, StopReason::kNone);
+  ASSERT_TRUE(RunTurn(0));
+  // ... then RL's interrupted turn, then the stride goes on in the crawl order.
+  const std::array<int, 4> order = mpc::CrawlLegOrder(kRL);
+  for (int leg : order) ASSERT_TRUE(RunTurn(leg)) << "leg " << leg;
+  EXPECT_TRUE(rig_.machine().walking());
+  EXPECT_EQ(rig_.machine().status().strides, 1u);
+  EXPECT_EQ(log_.Count(EventKind::kStanceCollapse), 1);
+}
+
+// A second collapse of the same leg in the same stride stops the walk (one retake per stride).
+TEST_F(RetakeTest, ASecondStanceCollapseOfTheLegInTheStrideStopsTheWalk) {
+  rig_.Start();
+  ASSERT_TRUE(Run([&] { return rig_.machine().phase(kRL) == LegPhase::kProbe; }, 10.0));
+  rig_.DisplaceFoot(0, Vector3(0.0, 0.0, -0.05));
+  ASSERT_TRUE(Run([&] { return rig_.machine().phase(0) == LegPhase::kProbe; }, 30.0));
+  ASSERT_TRUE(RunTurn(0));
+  ASSERT_TRUE(Run([&] { return rig_.machine().phase(kRL) == LegPhase::kProbe; }, 30.0));
+  rig_.DisplaceFoot(0, Vector3(0.0, 0.0, -0.05));  // FR again, within the same stride
+  ASSERT_TRUE(Run([&] { return !rig_.machine().walking(); }, 30.0));
+  EXPECT_EQ(rig_.machine().stance_retakes(), 1u);
+  EXPECT_EQ(rig_.machine().status().stop_reason, StopReason::kStanceCollapse);
+  EXPECT_EQ(log_.Count(EventKind::kStanceCollapse), 2);
 }
 
 TEST_F(ProbingMachineTest, AlternativesLieAheadInTheWalkDirection) {
@@ -359,6 +443,91 @@ TEST_F(ProbingMachineTest, AlternativesLieAheadInTheWalkDirection) {
   const Vector3 d = request.p_ref_WF[static_cast<std::size_t>(order[2])] - failed.p_target_WF;
   EXPECT_NEAR(d.x(), 0.0, 1e-9);
   EXPECT_NEAR(d.y(), -0.075, 1e-9);
+}
+
+// A foothold is trusted with the load it was shown to hold: the rig's feet report 60 N at every
+// hold, so once RL stands on its probed foothold, RR's move (two turns later: RR lifts, and the
+// CoM leans towards the FR-RL diagonal) puts no more than 60 N of the robot's 211 N on it
+// (quasi-statically, by the CoM's place in the triangle); with the limit off it leans onto RL
+// harder.
+double RlLoadAtTheNextMove(double trusted_load_factor) {
+  ProbingSettings settings = testing::RigSettings();
+  settings.probing.trusted_load_factor = trusted_load_factor;
+  ProbingGeometry geometry = testing::RigGeometry();
+  geometry.weight_n = 211.0;
+  testing::ProbingRig rig(settings, geometry);
+  rig.Start();
+  const std::array<int, 4> order = mpc::CrawlLegOrder(kRL);
+  bool left = false;
+  EXPECT_TRUE(rig.RunUntil(
+      [&] {
+        left = left || rig.machine().phase(kRL) != LegPhase::kStance;
+        return left && rig.machine().phase(kRL) == LegPhase::kStance;
+      },
+      30.0));
+  EXPECT_NEAR(rig.machine().trusted_loads()[kRL], 60.0, 1e-9);
+  EXPECT_TRUE(std::isinf(rig.machine().trusted_loads()[0]));
+  // The status (telemetry's ctl_trust_*, the state segment) says the same.
+  EXPECT_NEAR(rig.machine().status().trusted_load_n[kRL], 60.0, 1e-9);
+  EXPECT_TRUE(std::isinf(rig.machine().status().trusted_load_n[0]));
+  const int next = order[2];
+  EXPECT_EQ(next, 2);  // RR
+  EXPECT_TRUE(rig.RunUntil([&] { return rig.machine().phase(next) == LegPhase::kMove; }, 10.0));
+  const MotionPlan& m = rig.machine().motion();
+  model::Triangle2 triangle;
+  std::size_t k = 0, rl = 0;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    if (leg == next) continue;
+    if (leg == kRL) rl = k;
+    triangle[k++] = rig.feet()[static_cast<std::size_t>(leg)].head<2>();
+  }
+  const Eigen::Vector2d com = m.base_end.head<2>();  // the rig's CoM is the base origin
+  EXPECT_GE(model::CalcSupportMargin(triangle, com), settings.probing.support_margin_m - 1e-9);
+  return geometry.weight_n * model::CalcLoadShares(triangle, com)[rl];
+}
+
+TEST(ProbingLoadTest, AStanceFootCarriesNoMoreThanItHeldWhenProbed) {
+  const double limited = RlLoadAtTheNextMove(1.0);
+  const double free = RlLoadAtTheNextMove(0.0);
+  EXPECT_LE(limited, 60.0 + 1e-6);
+  EXPECT_GT(free, 70.0);
+}
+
+// Limits the three feet cannot meet together (each foot shown to hold 60 N, 180 N for a 300 N
+// robot): the move aims for the point that overloads them least, the one where the largest
+// share is smallest, not for the unlimited lean.
+TEST(ProbingLoadTest, LimitsNoPointMeetsGiveTheLeastOverload) {
+  ProbingSettings settings = testing::RigSettings();
+  ProbingGeometry geometry = testing::RigGeometry();
+  geometry.weight_n = 300.0;
+  testing::ProbingRig rig(settings, geometry);
+  rig.Start();
+  const std::array<int, 4> order = mpc::CrawlLegOrder(kRL);
+  for (int turn = 0; turn < 4; ++turn) {
+    const int leg = order[static_cast<std::size_t>(turn)];
+    bool left = false;
+    ASSERT_TRUE(rig.RunUntil(
+        [&] {
+          left = left || rig.machine().phase(leg) != LegPhase::kStance;
+          return left && rig.machine().phase(leg) == LegPhase::kStance;
+        },
+        30.0));
+  }
+  for (double load : rig.machine().trusted_loads()) EXPECT_NEAR(load, 60.0, 1e-9);
+  const std::uint64_t unmet = rig.machine().load_limits_unmet();
+  ASSERT_TRUE(rig.RunUntil([&] { return rig.machine().phase(kRL) == LegPhase::kMove; }, 10.0));
+  EXPECT_EQ(rig.machine().load_limits_unmet(), unmet + 1);
+  model::Triangle2 triangle;
+  std::size_t k = 0;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    if (leg != kRL) triangle[k++] = rig.feet()[static_cast<std::size_t>(leg)].head<2>();
+  }
+  const Eigen::Vector2d com = rig.machine().motion().base_end.head<2>();
+  const std::array<double, 3> shares = model::CalcLoadShares(triangle, com);
+  const double largest = *std::max_element(shares.begin(), shares.end());
+  // Near a third each (the centroid lies 8 cm inside, more than the 5 cm margin).
+  EXPECT_LT(largest, 1.0 / 3.0 + 1e-3);
+  EXPECT_GE(model::CalcSupportMargin(triangle, com), settings.probing.support_margin_m - 1e-9);
 }
 
 TEST_F(ProbingMachineTest, AbortEndsTheWalkAtOnce) {
@@ -383,6 +552,22 @@ TEST(ProbingSettingsTest, RefusesOutOfRangeFiguresNamingTheField) {
   c = config::ControllerConfig{};
   c.probing.alternative_footholds = 11;
   EXPECT_THROW(MakeProbingSettings(c), std::invalid_argument);
+  c = config::ControllerConfig{};
+  c.probing.stance_collapse_retakes = -1;
+  try {
+    MakeProbingSettings(c);
+    FAIL() << "accepted -1 retakes";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "probing.stance_collapse_retakes = -1 is out of range (allowed: 0..10)");
+  }
+  c = config::ControllerConfig{};
+  c.probing.trusted_load_factor = std::nan("");
+  try {
+    MakeProbingSettings(c);
+    FAIL() << "accepted a NaN factor";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "probing.trusted_load_factor = nan is out of range (allowed: 0..10)");
+  }
 }
 
 }  // namespace

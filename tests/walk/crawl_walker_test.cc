@@ -2,9 +2,11 @@
 // the policy reference for the WBC: validation, the rolling plan, the base shifts, Stop, and the
 // conversions between the estimate, the policy and the WBC's reference.
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -156,6 +158,47 @@ TEST(CrawlWalkerTest, StopKeepsTheSwingInProgressAndNoLaterOne) {
   EXPECT_EQ(walker.solution().plan.schedule.num_swings(), 0);
 }
 
+// After a stop's last touch-down the walk goes on for stop_shift_s while the base moves over the
+// feet; only then is it finished (the daemon then stands the robot where the base is).
+TEST(CrawlWalkerTest, AStopFinishesWithTheBaseOverTheFeet) {
+  const config::ControllerConfig& cfg = ShippedConfig();
+  CrawlWalker walker(AliengoCentroidal(), cfg.mpc, cfg.gait);
+  const mpc::StateVector x0 = testing::StandingState();
+  walker.Walk(0.0, x0, Eigen::Vector2d(1.0, 0.0));
+  mpc::StateVector x = RunOnModel(&walker, x0, 0.0, 1.75, [](double) {});  // RL landed, FL swings
+  walker.Stop();
+  const double t_stand = 2.0 + walker.settings().stop_shift_s;
+  x = RunOnModel(&walker, x, 1.75, t_stand - 0.05, [&](double) {
+    EXPECT_TRUE(walker.walking());
+    EXPECT_FALSE(walker.solution().finished);
+  });
+  double t_finished = -1.0;
+  const double t_end = t_stand + walker.settings().stop_shift_s + 0.05;
+  x = RunOnModel(&walker, x, t_stand - 0.05, t_end, [&](double t) {
+    if (t_finished < 0.0 && walker.solution().finished) t_finished = t;
+  });
+  EXPECT_FALSE(walker.walking());
+  ASSERT_GE(t_finished, t_stand - 1e-9);
+  // The base reference stands over the feet: the feet's centre less the nominal stance's; and
+  // the base (the model following the MPC) is there within the tolerance.
+  mpc::NodeParams p;
+  walker.solution().plan.Sample(AliengoCentroidal(), t_end, &p);
+  Eigen::Vector2d feet = Eigen::Vector2d::Zero();
+  for (int leg = 0; leg < 4; ++leg) {
+    feet += 0.25 * walker.solution().plan.FindFoothold(leg, t_end).head<2>();
+  }
+  EXPECT_LT((x.segment<2>(mpc::idx::kBasePosition) - p.x_ref.segment<2>(mpc::idx::kBasePosition)).norm(),
+            walker.settings().stop_tolerance_m)
+      << "finished at " << t_finished << " s";
+  mpc::NodeKinematics kin;
+  AliengoCentroidal().CalcKinematics(x0, mpc::InputVector::Zero(), false, &kin);
+  Eigen::Vector2d feet0 = Eigen::Vector2d::Zero();
+  for (int leg = 0; leg < 4; ++leg) feet0 += 0.25 * kin.p_WF[static_cast<std::size_t>(leg)].head<2>();
+  // The base less the feet's centre, standing at the nominal pose.
+  const Eigen::Vector2d offset0 = x0.segment<2>(mpc::idx::kBasePosition) - feet0;
+  EXPECT_LT((p.x_ref.segment<2>(mpc::idx::kBasePosition) - feet - offset0).norm(), 0.005);
+}
+
 // A new direction while walking applies from the next stride planned: each foot's touch-down
 // target in the second stride is the target distance to the left of its first-stride one.
 TEST(CrawlWalkerTest, ANewDirectionTurnsTheNextStride) {
@@ -184,6 +227,46 @@ TEST(CrawlWalkerTest, ANewDirectionTurnsTheNextStride) {
     EXPECT_NEAR(step.x(), 0.0, 1e-9) << "leg " << leg;
     EXPECT_NEAR(step.y(), d, 1e-9) << "leg " << leg;
   }
+}
+
+// A walk at half the gait's pace takes half-length steps in the same time; faster than the pace
+// it keeps the pace; a speed that is not positive leaves the step as it was.
+TEST(CrawlWalkerTest, TheSpeedSetsTheStepLengthUpToTheGaitsPace) {
+  const config::ControllerConfig& cfg = ShippedConfig();
+  const double pace = cfg.gait.target_distance_m / cfg.gait.stride_duration_s;
+  auto first_stride_step = [&](double speed) {
+    CrawlWalker walker(AliengoCentroidal(), cfg.mpc, cfg.gait);
+    const mpc::StateVector x0 = testing::StandingState();
+    walker.Walk(0.0, x0, Eigen::Vector2d(1.0, 0.0), speed);
+    // Each leg's first touch-down target, x (the same start in each run).
+    std::array<double, 4> step{};
+    std::array<bool, 4> seen{};
+    RunOnModel(&walker, x0, 0.0, 3.0, [&](double) {
+      const mpc::Plan& plan = walker.solution().plan;
+      for (int i = 0; i < plan.schedule.num_swings(); ++i) {
+        const auto leg = static_cast<std::size_t>(plan.schedule.swing(i).leg);
+        if (seen[leg] || plan.schedule.swing(i).t_liftoff >= cfg.gait.stride_duration_s) continue;
+        step[leg] = plan.touchdowns[static_cast<std::size_t>(i)].p_WF.x();
+        seen[leg] = true;
+      }
+    });
+    EXPECT_TRUE(seen[3]);
+    return std::make_pair(walker.step_length(), step[3]);
+  };
+  const auto [full, full_rl] = first_stride_step(pace);
+  const auto [half, half_rl] = first_stride_step(0.5 * pace);
+  const auto [fast, fast_rl] = first_stride_step(10.0 * pace);
+  EXPECT_NEAR(full, cfg.gait.target_distance_m, 1e-12);
+  EXPECT_NEAR(half, 0.5 * cfg.gait.target_distance_m, 1e-12);
+  EXPECT_NEAR(fast, cfg.gait.target_distance_m, 1e-12);
+  // RL's first foothold moves forward by the step (its nominal offset is the same in each).
+  EXPECT_NEAR(full_rl - half_rl, 0.5 * cfg.gait.target_distance_m, 1e-9);
+  EXPECT_NEAR(fast_rl, full_rl, 1e-9);
+  CrawlWalker walker(AliengoCentroidal(), cfg.mpc, cfg.gait);
+  walker.Walk(0.0, testing::StandingState(), Eigen::Vector2d(1.0, 0.0), 0.5 * pace);
+  walker.Walk(0.0, testing::StandingState(), Eigen::Vector2d(1.0, 0.0), 0.0);
+  walker.Walk(0.0, testing::StandingState(), Eigen::Vector2d(1.0, 0.0), std::nan(""));
+  EXPECT_NEAR(walker.step_length(), 0.5 * cfg.gait.target_distance_m, 1e-12);
 }
 
 // Walk again after a stop that finished while no Step ran (the daemon stands then): a new
