@@ -268,6 +268,7 @@ ControllerConfig LoadControllerConfig(const std::filesystem::path& file) {
              StrCat(">= horizon_s / ", std::to_string(kMaxMpcIntervals)));
   }
   c.mpc.sqp_iterations = mpc.GetInt("sqp_iterations", 1, 50);
+  c.mpc.sqp_iterations_on_replan = mpc.GetInt("sqp_iterations_on_replan", 1, 50);
   c.mpc.friction_coefficient = mpc.GetDouble("friction_coefficient", Positive(2.0));
   c.mpc.support_polygon_margin_m = mpc.GetDouble("support_polygon_margin_m", {0.0, 0.2});
   c.mpc.max_normal_force_n = mpc.GetDouble("max_normal_force_n", Positive(5000.0));

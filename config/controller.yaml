@@ -34,6 +34,15 @@ mpc:
                               # (CalcMpcIntervalCount in config/controller_config.h).
   sqp_iterations: 1           # SQP iterations per MPC call (real-time iteration), integer
                               # [1, 50]. OCS2 runtimeMaxNumIterations.
+  sqp_iterations_on_replan: 3  # SQP iterations of the first MPC call after the probing walk
+                               # changed its motion plan (probing/probing_machine.h, a revision:
+                               # a lift-off, a press, LEG_UP after a collapse), integer [1, 50].
+                               # One real-time iteration from a warm start that an unforeseen
+                               # change (a pressed foot's force gone) has made far from the
+                               # optimum overshoots: on tests/probing/plank_end.yaml the plan's
+                               # normal forces swung between -450 and +380 N each call for 0.4 s
+                               # and the base rolled 0.58 rad; with 3 they stayed 20-105 N and
+                               # the roll 0.19 rad. Project.
   friction_coefficient: 0.5   # mu_c of the friction cone, (0, 2]. Paper II-B.5.
   support_polygon_margin_m: 0.02  # alpha, inward offset of the support polygon, m, [0, 0.2].
                                   # Paper II-C eq. (support polygon); value: project.

@@ -36,6 +36,7 @@ struct MpcConfig {
   double horizon_s = 1.0;
   double dt_s = 0.015;
   int sqp_iterations = 1;                  ///< real-time iterations per MPC call
+  int sqp_iterations_on_replan = 3;        ///< the probing walk's first call after a plan change
   double friction_coefficient = 0.5;       ///< mu_c of the friction cone
   double support_polygon_margin_m = 0.02;  ///< alpha: inward offset of the support polygon
   double max_normal_force_n = 400.0;       ///< contact force limit (upper bound of f_n)

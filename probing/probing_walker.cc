@@ -51,6 +51,7 @@ ProbingWalker::ProbingWalker(const mpc::CentroidalModel& model,
     : gait_(config.gait),
       problem_(mpc::MakeLocomotionProblem(model, config.mpc)),
       solver_(problem_, config.mpc, mpc::MakeSqpSettings(config.mpc)),
+      iterations_on_replan_(std::max(config.mpc.sqp_iterations, config.mpc.sqp_iterations_on_replan)),
       machine_(MakeProbingSettings(config), MakeProbingGeometry(model)) {
   problem_.plan = mpc::MakeStandingPlan(model, model.MakeState(
       Vector3(0.0, 0.0, model::CalcStandingHeight(model.robot(), model::NominalStanceJoints())),
@@ -125,7 +126,13 @@ mpc::SqpStatus ProbingWalker::Step(const ProbingInput& in, const mpc::StateVecto
     request_.x0 = x0;
   }
   RebuildPlan(in, x0);
-  const mpc::SqpStatus status = solver_.Solve(in.t, x0);
+  // A changed motion plan (config/controller.yaml, mpc.sqp_iterations_on_replan) gets more than
+  // one real-time iteration: its warm start can be far from the new optimum.
+  const std::uint64_t revision = machine_.motion().revision;
+  const bool replanned = revision != solved_revision_;
+  solved_revision_ = revision;
+  const mpc::SqpStatus status =
+      replanned ? solver_.Solve(in.t, x0, iterations_on_replan_) : solver_.Solve(in.t, x0);
   solution_.status = status;
   if (mpc::IsUsable(status)) {
     solution_.plan = problem_.plan;

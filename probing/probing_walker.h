@@ -64,7 +64,9 @@ class ProbingWalker {
   config::GaitConfig gait_;
   mpc::OptimalControlProblem problem_;
   mpc::SqpSolver solver_;
+  int iterations_on_replan_ = 1;  // MpcConfig::sqp_iterations_on_replan
   ProbingMachine machine_;
+  std::uint64_t solved_revision_ = 0;  // the motion plan's revision at the last solve
   StrideRequest request_;
   mpc::MpcSolution solution_;
 };

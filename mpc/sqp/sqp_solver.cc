@@ -184,13 +184,18 @@ bool SqpSolver::AcceptStep(const Performance& baseline, const Performance& trial
 }
 
 SqpStatus SqpSolver::Solve(double t0, const StateVector& x0) {
+  return Solve(t0, x0, settings_.iterations);
+}
+
+SqpStatus SqpSolver::Solve(double t0, const StateVector& x0, int iterations) {
+  iterations = std::max(iterations, 1);
   const int n = num_stages_;
   const auto sn = static_cast<std::size_t>(n);
   Initialize(t0, x0);
   info_ = SqpInfo{};
   SqpStatus status = SqpStatus::kIterationLimit;
   Performance perf = Linearize();
-  for (int it = 0; it < settings_.iterations; ++it) {
+  for (int it = 0; it < iterations; ++it) {
     if (it > 0) perf = Linearize();
     if (!std::isfinite(perf.cost) || !std::isfinite(perf.violation)) {
       status = SqpStatus::kNaN;

@@ -76,6 +76,8 @@ class SqpSolver {
   /// Optimises from state x0 at absolute time t0 (s) over the horizon. The policy is replaced
   /// only when the status is usable; otherwise the previous policy stays.
   SqpStatus Solve(double t0, const StateVector& x0);
+  /// The same with `iterations` (>= 1; smaller values count as 1) instead of the settings' count.
+  SqpStatus Solve(double t0, const StateVector& x0, int iterations);
 
   const Policy& policy() const { return policy_; }
   const SqpInfo& info() const { return info_; }

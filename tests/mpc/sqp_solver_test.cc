@@ -232,6 +232,32 @@ TEST_F(SqpSolverTest, ANonFiniteStateIsReportedAndKeepsThePreviousPolicy) {
   EXPECT_EQ(solver.policy().start_time(), start);
 }
 
+// A call with its own iteration count (the probing walk's first call after a plan change,
+// mpc.sqp_iterations_on_replan) takes that many and gets closer to the optimum than the one
+// real-time iteration the settings give, from the same warm start.
+TEST_F(SqpSolverTest, ACallMayTakeMoreIterationsThanTheSettings) {
+  const StateVector x0 = CentredStandingState();
+  config::GaitConfig gait;
+  CrawlRequest request;
+  request.base_displacement_B = Vector3(0.1, 0.0, 0.0);
+  problem_.plan = MakeCrawlPlan(AliengoCentroidal(), x0, 0.0, gait, request);
+  SqpSettings one;
+  one.iterations = 1;
+  SqpSolver a(problem_, mpc_, one);
+  SqpSolver b(problem_, mpc_, one);
+  ASSERT_TRUE(IsUsable(a.Solve(0.0, x0)));
+  ASSERT_TRUE(IsUsable(b.Solve(0.0, x0)));
+  ASSERT_TRUE(IsUsable(a.Solve(0.0, x0)));
+  ASSERT_TRUE(IsUsable(b.Solve(0.0, x0, 3)));
+  EXPECT_EQ(a.info().iterations, 1);
+  EXPECT_EQ(b.info().iterations, 3);
+  EXPECT_LT(b.info().constraint_violation + b.info().cost,
+            a.info().constraint_violation + a.info().cost);
+  // Zero or fewer count as one.
+  ASSERT_TRUE(IsUsable(a.Solve(0.0, x0, 0)));
+  EXPECT_EQ(a.info().iterations, 1);
+}
+
 TEST_F(SqpSolverTest, RejectsZeroIterations) {
   SqpSettings s;
   s.iterations = 0;

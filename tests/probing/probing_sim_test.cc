@@ -205,10 +205,11 @@ TEST(ProbingSimTest, RigidGroundStrideEveryProbeSafe) {
 // On a plank's unsupported end (tests/probing/plank_end.yaml: slack, soft springs, so the plank
 // tilts to its stop under any stride's envelope): FL's foothold collapses under the first hold
 // of its first probe, the collapse is reported (more than 3 cm, on the plank, before any
-// probe-around point), the leg goes up (LEG_UP), and the walk ends with the robot standing.
-// Not yet the paper's behaviour (issue 11's closing note): the sudden loss of the pressed force
-// rolls the base enough to lift RR off the deck, which the machine takes for a stance collapse,
-// so it returns both feet and stops instead of probing the next alternative.
+// probe-around point), the leg goes up (LEG_UP), the next alternative is probed, and the walk
+// ends with the robot standing. Before the MPC took more than one iteration after a plan change
+// (mpc.sqp_iterations_on_replan), the plan's forces swung between -450 and +380 N after the
+// collapse, the base rolled 0.58 rad, RR lifted off the deck and the machine took that for a
+// stance collapse: both feet went back and no alternative was probed.
 TEST(ProbingSimTest, PlankEndCollapseIsDetectedOnTheFirstHoldAndTheLegLifts) {
   ProbingSimRig rig("tests/probing/plank_end.yaml", 1, StartPose{0.74, 0.0, 0.0}, 3.0);
   constexpr int kFl = 1;
@@ -257,11 +258,24 @@ TEST(ProbingSimTest, PlankEndCollapseIsDetectedOnTheFirstHoldAndTheLegLifts) {
   for (const probing::Event& e : rig.controller().events()) {
     collapses += e.kind == probing::EventKind::kCollapseDetected && e.leg == kFl ? 1 : 0;
   }
-  EXPECT_EQ(collapses, 1);
-  // It did not fall (sim/run_judge.h: base below 0.15 m or tilted past 60 deg). The roll when
-  // the plank gives way is large (0.55 rad measured): recorded above, not hidden.
+  int collapsed_reports = 0;
+  for (const ProbeReport& r : fl) collapsed_reports += r.verdict == ProbeVerdict::kCollapsed ? 1 : 0;
+  EXPECT_GE(collapses, 1);
+  EXPECT_EQ(collapses, collapsed_reports);  // one event per collapsed probe, none counted twice
+  // Then FL's next alternative was probed (the paper's II-D), and no stance foot was taken to
+  // have given way.
+  bool alternative = false;
+  for (const ProbeReport& r : fl) alternative = alternative || r.attempt == 1;
+  EXPECT_TRUE(alternative);
+  int stance_collapses = 0;
+  for (const probing::Event& e : rig.controller().events()) {
+    stance_collapses += e.kind == probing::EventKind::kStanceCollapse ? 1 : 0;
+  }
+  EXPECT_EQ(stance_collapses, 0);
+  // It did not fall (sim/run_judge.h: base below 0.15 m or tilted past 60 deg), and the base's
+  // tilt stayed moderate: 0.21 rad measured (0.58 with one iteration after the collapse).
   EXPECT_GT(rig.min_height(), 0.3);
-  EXPECT_LT(rig.max_tilt(), 60.0 * std::numbers::pi / 180.0);
+  EXPECT_LT(rig.max_tilt(), 0.35);
 }
 
 }  // namespace
