@@ -383,7 +383,8 @@ int RunEvalCommandLine(const std::vector<std::string>& args, const std::filesyst
   int code = 0;
   Clock::time_point last_draw = start;
   try {
-    while (next < runs.size() || !running.empty()) {
+    // Once stopping, runs not started stay unstarted: the loop ends when the running ones have.
+    while ((!stopping && next < runs.size()) || !running.empty()) {
       if (!stopping && stop != nullptr && stop->load(std::memory_order_relaxed)) {
         stopping = true;
         for (const Child& child : running) ::kill(child.pid, SIGTERM);  // they write and end
