@@ -42,7 +42,8 @@ mpc:
                                # optimum overshoots: on tests/probing/plank_end.yaml the plan's
                                # normal forces swung between -450 and +380 N each call for 0.4 s
                                # and the base rolled 0.58 rad; with 3 they stayed 20-105 N and
-                               # the roll 0.19 rad. Project.
+                               # the tilt 0.21 rad. Fewer than sqp_iterations count as that.
+                               # Project (3: the first value tried; 2 was not).
   friction_coefficient: 0.5   # mu_c of the friction cone, (0, 2]. Paper II-B.5.
   support_polygon_margin_m: 0.02  # alpha, inward offset of the support polygon, m, [0, 0.2].
                                   # Paper II-C eq. (support polygon); value: project.

@@ -542,7 +542,8 @@ void ProbingMachine::UpdatePress(const ProbingInput& in) {
       break;
     }
     applied_[static_cast<std::size_t>(holds_done_++)] =
-        hold_samples_ > 0 ? Vector3(hold_force_sum_ / static_cast<double>(hold_samples_)) : in.f_WF[l];
+        hold_samples_ > 0 ? Vector3(hold_force_sum_ / static_cast<double>(hold_samples_))
+                          : in.f_WF[l];
     hold_force_sum_.setZero();
     hold_samples_ = 0;
   }

@@ -51,7 +51,8 @@ ProbingWalker::ProbingWalker(const mpc::CentroidalModel& model,
     : gait_(config.gait),
       problem_(mpc::MakeLocomotionProblem(model, config.mpc)),
       solver_(problem_, config.mpc, mpc::MakeSqpSettings(config.mpc)),
-      iterations_on_replan_(std::max(config.mpc.sqp_iterations, config.mpc.sqp_iterations_on_replan)),
+      iterations_on_replan_(
+          std::max(config.mpc.sqp_iterations, config.mpc.sqp_iterations_on_replan)),
       machine_(MakeProbingSettings(config), MakeProbingGeometry(model)) {
   problem_.plan = mpc::MakeStandingPlan(model, model.MakeState(
       Vector3(0.0, 0.0, model::CalcStandingHeight(model.robot(), model::NominalStanceJoints())),

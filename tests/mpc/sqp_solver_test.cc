@@ -37,6 +37,13 @@ StateVector StandingStateWithComOffset(double offset) {
 
 StateVector CentredStandingState() { return StandingStateWithComOffset(0.0); }
 
+// A crawl from x0 at t = 0 towards 10 cm ahead, with the default gait.
+Plan CrawlForward(const StateVector& x0) {
+  CrawlRequest request;
+  request.base_displacement_B = Vector3(0.1, 0.0, 0.0);
+  return MakeCrawlPlan(AliengoCentroidal(), x0, 0.0, config::GaitConfig{}, request);
+}
+
 SqpSettings ConvergedSettings() {
   SqpSettings s;
   s.iterations = 30;
@@ -202,10 +209,7 @@ TEST_F(SqpSolverTest, SupportPolygonPullsTheComInsideWhileProbingForceTrackingDe
 
 TEST_F(SqpSolverTest, WarmStartFromTheShiftedSolutionBeatsAColdStart) {
   const StateVector x0 = CentredStandingState();
-  config::GaitConfig gait;
-  CrawlRequest request;
-  request.base_displacement_B = Vector3(0.1, 0.0, 0.0);
-  problem_.plan = MakeCrawlPlan(AliengoCentroidal(), x0, 0.0, gait, request);
+  problem_.plan = CrawlForward(x0);
   SqpSettings one;
   one.iterations = 1;
   // Warm: ten real-time iterations at t = 0, then one at t = 0.01 from the shifted solution.
@@ -237,10 +241,7 @@ TEST_F(SqpSolverTest, ANonFiniteStateIsReportedAndKeepsThePreviousPolicy) {
 // real-time iteration the settings give, from the same warm start.
 TEST_F(SqpSolverTest, ACallMayTakeMoreIterationsThanTheSettings) {
   const StateVector x0 = CentredStandingState();
-  config::GaitConfig gait;
-  CrawlRequest request;
-  request.base_displacement_B = Vector3(0.1, 0.0, 0.0);
-  problem_.plan = MakeCrawlPlan(AliengoCentroidal(), x0, 0.0, gait, request);
+  problem_.plan = CrawlForward(x0);
   SqpSettings one;
   one.iterations = 1;
   SqpSolver a(problem_, mpc_, one);

@@ -259,7 +259,9 @@ TEST(ProbingSimTest, PlankEndCollapseIsDetectedOnTheFirstHoldAndTheLegLifts) {
     collapses += e.kind == probing::EventKind::kCollapseDetected && e.leg == kFl ? 1 : 0;
   }
   int collapsed_reports = 0;
-  for (const ProbeReport& r : fl) collapsed_reports += r.verdict == ProbeVerdict::kCollapsed ? 1 : 0;
+  for (const ProbeReport& r : fl) {
+    collapsed_reports += r.verdict == ProbeVerdict::kCollapsed ? 1 : 0;
+  }
   EXPECT_GE(collapses, 1);
   EXPECT_EQ(collapses, collapsed_reports);  // one event per collapsed probe, none counted twice
   // Then FL's next alternative was probed (the paper's II-D), and no stance foot was taken to
