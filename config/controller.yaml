@@ -39,6 +39,16 @@ mpc:
                               # thread that builds the controller (in surefootd the main thread:
                               # not SCHED_FIFO, not pinned), so more than one helps only where a
                               # core is idle. OCS2 nThreads.
+  sqp_iterations_on_replan: 3  # SQP iterations of the first MPC call after the probing walk
+                               # changed its motion plan (probing/probing_machine.h, a revision:
+                               # a lift-off, a press, LEG_UP after a collapse), integer [1, 50].
+                               # One real-time iteration from a warm start that an unforeseen
+                               # change (a pressed foot's force gone) has made far from the
+                               # optimum overshoots: on tests/probing/plank_end.yaml the plan's
+                               # normal forces swung between -450 and +380 N each call for 0.4 s
+                               # and the base rolled 0.58 rad; with 3 they stayed 20-105 N and
+                               # the tilt 0.21 rad. Fewer than sqp_iterations count as that.
+                               # Project (3: the first value tried; 2 was not).
   friction_coefficient: 0.5   # mu_c of the friction cone, (0, 2]. Paper II-B.5.
   support_polygon_margin_m: 0.02  # alpha, inward offset of the support polygon, m, [0, 0.2].
                                   # Paper II-C eq. (support polygon); value: project.
