@@ -313,6 +313,7 @@ ControllerConfig LoadControllerConfig(const std::filesystem::path& file) {
   c.probing.press_depth_m = probing.GetDouble("press_depth_m", {0.0, 0.1});
   c.probing.descend_speed_mps = probing.GetDouble("descend_speed_mps", Positive(2.0));
   c.probing.descend_depth_m = probing.GetDouble("descend_depth_m", Positive(0.5));
+  c.probing.blocked_contact_m = probing.GetDouble("blocked_contact_m", Positive(0.5));
   c.probing.settle_s = probing.GetDouble("settle_s", {0.0, 5.0});
   c.probing.probe_support_margin_m = probing.GetDouble("probe_support_margin_m", {0.0, 0.2});
   if (c.probing.probe_support_margin_m < c.mpc.support_polygon_margin_m) {

@@ -119,6 +119,15 @@ probing:
   descend_speed_mps: 0.1        # late contact: the foot keeps descending this fast, m/s, (0, 2].
   descend_depth_m: 0.15         # ... at most this far below the expected foothold (the leg's
                                 # extension usually stops it first), m, (0, 0.5].
+  blocked_contact_m: 0.05       # a foot that rests at least this far above the deepest point of
+                                # its descent once the descent's dwell is over stands on
+                                # something: contact, even where the contact force stayed under
+                                # contact_force_threshold_n (a blocked swing foot pushes only
+                                # what the swing's stiffness gives: on the plank field, seed 5,
+                                # a foot on its safe foothold 15 cm above that point read
+                                # 28-29.6 N for 0.4 s and was taken for a foothold gone). The
+                                # probe's presses, not this, then test the foothold. m, (0, 0.5].
+                                # Project (a free foot is within 1 cm of its reference there).
   settle_s: 0.2                 # from contact to the first envelope force, s, [0, 5]: the
                                 # base moves to probe_support_margin_m meanwhile.
   probe_support_margin_m: 0.03  # while pressing, the CoM is this far inside the other three

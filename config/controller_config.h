@@ -79,6 +79,7 @@ struct ProbingConfig {
   double press_depth_m = 0.02;         ///< swings aim this far below the expected foothold, m
   double descend_speed_mps = 0.1;      ///< late contact: the foot keeps descending this fast, m/s
   double descend_depth_m = 0.15;       ///< ... at most this far below the expected foothold, m
+  double blocked_contact_m = 0.05;     ///< a foot resting this far above its descent's end: contact
   double settle_s = 0.2;               ///< from contact to the first envelope force, s
   /// While pressing: CoM distance inside the other legs' triangle, nearest the probing foot, m.
   double probe_support_margin_m = 0.03;

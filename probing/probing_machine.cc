@@ -104,6 +104,8 @@ std::string_view ToString(StopReason reason) {
     case StopReason::kStanceCollapse: return "a stance foothold gave way";
     case StopReason::kNoSupport: return "no support: the base could not reach the support polygon";
     case StopReason::kAborted: return "aborted: the rt loop ended the walk";
+    case StopReason::kSafeFootholdGone:
+      return "no ground at the latest safe foothold: held up on three legs";
   }
   return "unknown";
 }
@@ -124,6 +126,7 @@ ProbingSettings MakeProbingSettings(const config::ControllerConfig& config) {
   CheckPositive(p.around_swing_duration_s, "probing.around_swing_duration_s");
   CheckPositive(p.descend_speed_mps, "probing.descend_speed_mps");
   CheckPositive(p.descend_depth_m, "probing.descend_depth_m");
+  CheckPositive(p.blocked_contact_m, "probing.blocked_contact_m");
   CheckPositive(p.leg_up_duration_s, "probing.leg_up_duration_s");
   CheckPositive(p.planning_timeout_s, "probing.planning_timeout_s");
   CheckPositive(s.gait.target_distance_m, "gait.target_distance_m");
@@ -414,6 +417,7 @@ void ProbingMachine::SetAirPath(double t, const Vector3& p_from, const Vector3& 
   }
   add(t_deep, t + kFarAhead_s, p_deep, p_deep, mpc::SwingShape{0.0, 0.0, 0.0});
   t_deepest_ = t_deep;
+  p_deepest_ = p_deep;
   ++motion_.revision;
 }
 
@@ -458,10 +462,20 @@ void ProbingMachine::UpdateAir(const ProbingInput& in) {
   const double swing = motion_.air[0].t_end - motion_.air[0].t_begin;
   const double way = (p_target_ - p_liftoff_).head<2>().norm();
   const double moved = (in.p_WF[l] - p_liftoff_).head<2>().norm();
-  const bool contact =
+  const bool flagged =
       in.in_contact[l] &&
       (airborne_ || (in.t - t_liftoff_ >= settings_.contact_after_fraction * swing &&
                      moved >= settings_.contact_after_fraction * way));
+  const bool over_extended = in.extension_m[l] >= settings_.probing.max_leg_extension_m;
+  const bool bottomed = in.t >= t_deepest_ + settings_.no_contact_dwell_s;
+  // A foot still held well above the deepest point of its descent once the descent has ended
+  // and dwelt is standing on something, whatever the contact flag says: a blocked swing foot
+  // pushes only what the swing's stiffness gives, which may stay under the contact threshold.
+  // (A foot in the air has caught up with its reference by then.)
+  const bool blocked = bottomed && !over_extended &&
+                       (in.p_WF[l] - p_deepest_).dot(in.normal_W) >=
+                           settings_.probing.blocked_contact_m;
+  const bool contact = flagged || blocked;
   const int n_around = settings_.probing.probe_around_points;
   if (contact) {
     p_contact_ = in.p_WF[l];
@@ -485,13 +499,12 @@ void ProbingMachine::UpdateAir(const ProbingInput& in) {
     }
     return;
   }
-  const bool over_extended = in.extension_m[l] >= settings_.probing.max_leg_extension_m;
-  const bool bottomed = in.t >= t_deepest_ + settings_.no_contact_dwell_s;
   if (!over_extended && !bottomed) return;
   if (phase(leg_) == LegPhase::kReturnSafe) {
     // The safe foothold is gone: keep the foot up on three legs and stop (the operator decides).
-    Emit({in.t, EventKind::kWalkStopped, leg_, phase(leg_), phase(leg_), StopReason::kNoSupport});
-    stop_reason_ = StopReason::kNoSupport;
+    Emit({in.t, EventKind::kWalkStopped, leg_, phase(leg_), phase(leg_),
+          StopReason::kSafeFootholdGone});
+    stop_reason_ = StopReason::kSafeFootholdGone;
     status_.stop_reason = stop_reason_;
     Enter(leg_, LegPhase::kLegUp, in.t);
     sub_ = Sub::kLift;

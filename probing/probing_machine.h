@@ -21,8 +21,11 @@
 ///   DETECT_CONTACT the swing aims press_depth_m below the foothold and goes on descending
 ///                  (descend_speed_mps, up to descend_depth_m below it). Contact (the estimator's
 ///                  debounced flag: contact_samples successive samples over the threshold) starts
-///                  the probe where it happened, early or late; reaching max_leg_extension_m
-///                  without contact is a "no contact" verdict.
+///                  the probe where it happened, early or late; so does a foot still resting
+///                  blocked_contact_m above the descent's deepest point once the descent has
+///                  ended and dwelt (no_contact_dwell_s): it stands on something, though its
+///                  push stayed under the threshold. Reaching max_leg_extension_m, or that dwell
+///                  at the deepest point, without contact is a "no contact" verdict.
 ///   PROBE          each envelope force for envelope_hold_s, in increasing normal force, after
 ///                  settle_s; the foot's estimated position is watched: moving more than
 ///                  collapse_displacement_m from the contact is a collapse.
@@ -34,7 +37,9 @@
 ///                  (leg_up_lift_m above its nominal stance point) and is held there while the
 ///                  next alternative is planned (SEND, OPT, MOVE again).
 ///   RETURN_SAFE    every alternative failed: the foot goes back to L's latest safe foothold and
-///                  the walk stops until the operator gives a new direction.
+///                  the walk stops until the operator gives a new direction. Should the foot
+///                  find no ground there either (the foothold has gone since), it is held up on
+///                  three legs and the walk stops (StopReason::kSafeFootholdGone, stranded()).
 /// An operator's stop (or return-safe) while a foot is off its latest safe foothold sends it back
 /// there (RETURN_SAFE) before the walk stops. A stance foot that moves more than the collapse
 /// threshold during another leg's turn (its foothold held the probe but not the load that came
@@ -178,6 +183,11 @@ class ProbingMachine {
   /// True from Start until the walk has stopped (and the base's stop move has ended).
   bool walking() const { return walking_; }
   bool stopping() const { return stop_reason_ != StopReason::kNone; }
+  /// The walk has stopped with a foot held up: RETURN_SAFE found no ground at the latest safe
+  /// foothold (StopReason::kSafeFootholdGone). The machine holds the robot on three legs
+  /// until the walk is aborted (e-stop, damp) or the operator takes over; nothing more
+  /// happens by itself.
+  bool stranded() const { return walking_ && stop_reason_ == StopReason::kSafeFootholdGone; }
   LegPhase phase(int leg) const { return status_.phase[static_cast<std::size_t>(leg)]; }
   const std::array<Vector3, kNumLegs>& safe_footholds() const { return p_safe_; }
   const mpc::GrfEnvelope& envelope() const { return response_.result.envelope; }
@@ -276,6 +286,7 @@ class ProbingMachine {
   double t_liftoff_ = 0.0;
   Vector3 p_liftoff_ = Vector3::Zero();
   double t_deepest_ = 0.0;   // when the descent reaches its deepest point
+  Vector3 p_deepest_ = Vector3::Zero();  // ... and that point
   bool airborne_ = false;  // the foot rose clear of its lift-off point
   Vector6 stride_target_ = Vector6::Zero();
   std::array<Vector3, kNumLegs> p_ref_{};       // reference footholds of the stride

@@ -83,6 +83,9 @@ enum class StopReason : std::uint8_t {
   kStanceCollapse,
   kNoSupport,         ///< the base could not reach the support polygon
   kAborted,           ///< ended from outside (the rt loop left walking: e-stop, fault, late MPC)
+  /// RETURN_SAFE's foot found no ground at the latest safe foothold: held up on three legs
+  /// (ProbingMachine::stranded). Last, so that the codes before it keep their values.
+  kSafeFootholdGone,
 };
 std::string_view ToString(StopReason reason);
 

@@ -26,8 +26,9 @@ struct ControllerActivity {
   bool foot_up = false;         ///< that leg's foot is planned off the ground
   bool foot_held = false;       ///< ... and held up (between lift and put-down)
   /// The operator's walk ended on the controller's own decision (a probing walk's RETURN_SAFE
-  /// when every alternative failed, a stance collapse, a failed plan): it waits for a new
-  /// direction, so the run has nothing more to show once the robot stands.
+  /// when every alternative failed, a stance collapse, a failed plan, or a foot held up on
+  /// three legs where its safe foothold had gone): it waits for the operator, so the run has
+  /// nothing more to show once the robot stands.
   bool walk_ended = false;
 };
 

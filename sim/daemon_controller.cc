@@ -129,6 +129,9 @@ void DaemonController::Step(std::chrono::nanoseconds t, const hal::RobotState& s
   const daemon::ControlMode now = scheduler_->state().mode;
   if (walk_sent_ && now == daemon::ControlMode::kWalking) walk_started_ = true;
   if (walk_started_ && now != daemon::ControlMode::kWalking) walk_ended_ = true;
+  // A probing walk stranded on three legs (no ground at a safe foothold) has stopped too, though
+  // it stays in walking mode holding the foot up: nothing more happens without the operator.
+  if (walk_started_ && locomotion_->probing_walker().machine().stranded()) walk_ended_ = true;
   DrainRecords(t);
 }
 

@@ -510,6 +510,8 @@ TEST_F(ConfigLoaderTest, EachNewKeyRefusesAValueOutsideItsRange) {
        "probing.support_margin_m: out of range: got 0.3, allowed [0, 0.2]"},
       {"swing_duration_s: 0.5", "swing_duration_s: -1",
        "probing.swing_duration_s: out of range: got -1, allowed (0, 10]"},
+      {"blocked_contact_m: 0.05", "blocked_contact_m: 0",
+       "probing.blocked_contact_m: out of range: got 0, allowed (0, 0.5]"},
       {"around_swing_duration_s: 0.4", "around_swing_duration_s: 0",
        "probing.around_swing_duration_s: out of range: got 0, allowed (0, 10]"},
       {"around_step_height_m: 0.03", "around_step_height_m: 0.5",

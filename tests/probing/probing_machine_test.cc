@@ -196,6 +196,23 @@ TEST_F(ProbingMachineTest, LateContactKeepsDescendingUntilTheGround) {
   EXPECT_FALSE(log_.Saw(kRL, LegPhase::kLegUp));
 }
 
+// A foot stopped by the ground whose push never reaches the contact threshold (the swing's
+// stiffness is all that pushes a blocked swing foot) is a contact once its descent has ended and
+// dwelt: the probe starts there, and the presses test the foothold.
+TEST_F(ProbingMachineTest, AFootStoppedByTheGroundBelowTheContactThresholdIsAContact) {
+  rig_.unflagged = [](double x, double) { return x > 0.30 && x < 0.40; };
+  rig_.Start();
+  ASSERT_TRUE(RunTurn(kRL, 60.0));
+  ASSERT_EQ(log_.reports().size(), 5u);  // the foothold and the four points around it
+  for (const ProbeReport& r : log_.reports()) {
+    EXPECT_EQ(r.verdict, ProbeVerdict::kSafe);
+    EXPECT_EQ(r.attempt, 0);
+    EXPECT_NEAR(r.p_WF.z(), testing::kFootRadius, 1e-9);  // on the ground, where it stopped
+  }
+  EXPECT_FALSE(log_.Saw(kRL, LegPhase::kLegUp));
+  EXPECT_EQ(rig_.machine().alternatives_used(), 0u);
+}
+
 TEST_F(ProbingMachineTest, OverExtensionWithoutContactHoldsTheLegUpAndTriesTheNextAlternative) {
   // A hole where the first foothold is; solid ground 7.5 cm further on.
   rig_.ground = [](double x, double) { return x > 0.30 && x < 0.40 ? kNoGround : 0.0; };
@@ -391,6 +408,48 @@ TEST_F(ProbingMachineTest, StanceCollapseSendsTheFootBackToItsPreviousSafeFootho
   EXPECT_LT((rig_.machine().safe_footholds()[kRL] - rl_before).norm(), 1e-9);
 }
 
+// The same where the previous safe foothold stops the foot without raising its contact flag: the
+// foot is down there all the same, and the walk stops as after any stance collapse.
+TEST_F(ProbingMachineTest, StanceCollapseRecoveryOntoGroundThatRaisesNoFlagStillEnds) {
+  const Vector3 rl_before = rig_.feet()[kRL];
+  rig_.Start();
+  ASSERT_TRUE(RunTurn(kRL));
+  rig_.unflagged = [&](double x, double) { return std::abs(x - rl_before.x()) < 0.03; };
+  const std::array<int, 4> order = mpc::CrawlLegOrder(kRL);
+  ASSERT_TRUE(Run([&] { return rig_.machine().phase(order[1]) == LegPhase::kProbe; }, 20.0));
+  rig_.DisplaceFoot(kRL, Vector3(0.0, 0.0, -0.05));
+  ASSERT_TRUE(Run([&] { return !rig_.machine().walking(); }, 30.0));
+  EXPECT_EQ(rig_.machine().status().stop_reason, StopReason::kStanceCollapse);
+  EXPECT_FALSE(rig_.machine().stranded());
+  EXPECT_LT((rig_.feet()[kRL] - rl_before).norm(), kContactTolerance);
+}
+
+// And where that foothold has gone meanwhile: the foot finds no ground, it is held up below the
+// hip on three legs, and the walk stops there, saying why; nothing more happens by itself.
+TEST_F(ProbingMachineTest, NoGroundAtTheSafeFootholdHoldsTheFootUpAndStops) {
+  const Vector3 rl_before = rig_.feet()[kRL];
+  rig_.Start();
+  ASSERT_TRUE(RunTurn(kRL));
+  rig_.ground = [&](double x, double) {
+    return std::abs(x - rl_before.x()) < 0.03 ? kNoGround : 0.0;
+  };
+  const std::array<int, 4> order = mpc::CrawlLegOrder(kRL);
+  ASSERT_TRUE(Run([&] { return rig_.machine().phase(order[1]) == LegPhase::kProbe; }, 20.0));
+  rig_.DisplaceFoot(kRL, Vector3(0.0, 0.0, -0.05));
+  ASSERT_TRUE(Run([&] { return rig_.machine().stranded(); }, 30.0));
+  EXPECT_EQ(rig_.machine().status().stop_reason, StopReason::kSafeFootholdGone);
+  EXPECT_EQ(rig_.machine().phase(kRL), LegPhase::kLegUp);
+  (void)Run([] { return false; }, 10.0);  // 10 s on
+  EXPECT_TRUE(rig_.machine().stranded());
+  EXPECT_EQ(rig_.machine().phase(kRL), LegPhase::kLegUp);
+  EXPECT_GT(rig_.feet()[kRL].z(), testing::kFootRadius + 0.05);  // held up, clear of the ground
+  for (int leg : order) {
+    if (leg != kRL) EXPECT_EQ(rig_.machine().phase(leg), LegPhase::kStance) << "leg " << leg;
+  }
+  EXPECT_EQ(ToString(StopReason::kSafeFootholdGone),
+            "no ground at the latest safe foothold: held up on three legs");
+}
+
 // With a retake: FR's foothold drops while RL probes; RL goes back, then FR goes
 // back to its previous safe foothold, takes its turn again (probing anew), and the walk goes on
 // with RL's interrupted turn, then the rest of the stride.
@@ -560,6 +619,9 @@ TEST(ProbingSettingsTest, RefusesOutOfRangeFiguresNamingTheField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "probing.stance_collapse_retakes = -1 is out of range (allowed: 0..10)");
   }
+  c = config::ControllerConfig{};
+  c.probing.blocked_contact_m = std::nan("");
+  EXPECT_THROW(MakeProbingSettings(c), std::invalid_argument);
   c = config::ControllerConfig{};
   c.probing.trusted_load_factor = std::nan("");
   try {

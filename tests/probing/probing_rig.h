@@ -42,6 +42,9 @@ class ProbingRig {
  public:
   /// Ground height (m) at (x, y): 0 by default; kNoGround for a hole.
   std::function<double(double, double)> ground = [](double, double) { return 0.0; };
+  /// Ground at (x, y) that stops a foot without its contact flag ever rising (a blocked swing
+  /// foot whose push stays under the contact threshold).
+  std::function<bool(double, double)> unflagged = [](double, double) { return false; };
   /// Whether ground at (x, y) gives way when pressed.
   std::function<bool(double, double)> collapsible = [](double, double) { return false; };
   double sink_speed_mps = 0.2;       ///< how fast a collapsing foothold drops under the foot
@@ -178,15 +181,16 @@ class ProbingRig {
         // Contact: a foot that is not rising meets the ground (and stops on it).
         const double g_here = ground(p.x(), p.y());
         const bool rising = p.z() > feet_[l].z() + 1e-9;
-        contact_[l] = !rising && g_here != kNoGround && p.z() <= g_here + kFootRadius;
-        if (contact_[l]) p.z() = g_here + kFootRadius;
+        const bool on_ground = !rising && g_here != kNoGround && p.z() <= g_here + kFootRadius;
+        if (on_ground) p.z() = g_here + kFootRadius;
+        contact_[l] = on_ground && !unflagged(p.x(), p.y());
         feet_[l] = p;
         continue;
       }
       // Standing (or landed and waiting for the machine): a pressed collapsible foothold sinks.
       const bool pressed = leg == m.support_leg && m.num_forces > 0 && t_ >= m.forces[0].t_begin;
       if (pressed && collapsible(feet_[l].x(), feet_[l].y())) feet_[l].z() -= sink_speed_mps * dt;
-      contact_[l] = g != kNoGround;
+      contact_[l] = g != kNoGround && !unflagged(feet_[l].x(), feet_[l].y());
     }
   }
 
