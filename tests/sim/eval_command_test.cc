@@ -275,6 +275,39 @@ TEST(EvalCommandTest, ACrashedRunIsThatRunsFailureAndAStoppedSuiteSummarisesWhat
   EXPECT_NE(ReadText(dir / "out" / "summary.md").find("1 crashed, 1 interrupted"), std::string::npos);
 }
 
+// A suite stopped while runs are still waiting to start: they stay unstarted, the running one
+// writes what it has, and the suite ends at once with a summary that counts the rest as missing
+// (before 413e311 the loop waited for runs it would never start: this hung).
+TEST(EvalCommandTest, AStoppedSuiteLeavesItsUnstartedRunsMissingAndEnds) {
+  const fs::path dir = EvalTempDir("unstarted");
+  WriteTextFile(dir / "long.yaml",
+                "name: long\nseeds: 3\nvariants: [baseline]\nscenarios:\n  - file: " +
+                    (testing::kSource / "config" / "scenarios" / "flat.yaml").string() +
+                    "\n    duration: 600\n");
+  ChildProcess eval({SUREFOOT_SIM, "eval", (dir / "long.yaml").string(), "--jobs", "1",
+                     "--no-plots", "--out", (dir / "out").string()});
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  std::vector<pid_t> children;
+  while (children.empty() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    children = ChildrenOf(eval.pid());
+  }
+  ASSERT_EQ(children.size(), 1u) << "the eval did not start its first run";
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  eval.Signal(SIGTERM);
+  const ChildResult stopped = eval.Wait(std::chrono::seconds(60));
+  EXPECT_EQ(stopped.exit_code, 130) << stopped.err;
+  EXPECT_NE(stopped.err.find("interrupted; 2 runs not started"), std::string::npos) << stopped.err;
+
+  const SuiteSummary summary = ReadSummaryJson(dir / "out" / "summary.json");
+  ASSERT_EQ(summary.runs.size(), 1u);
+  EXPECT_EQ(summary.runs[0].status, "interrupted") << summary.runs[0].message;
+  EXPECT_EQ(summary.runs[0].seed, 1u);
+  EXPECT_EQ(summary.missing_runs, 2);
+  EXPECT_NE(ReadText(dir / "out" / "summary.md").find("**2 missing**"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "out" / "runs" / "flat" / "baseline" / "seed-2"));
+}
+
 TEST(EvalCommandTest, RefusesBadArgumentsAndBadSuitesWithTheirReasons) {
   const fs::path dir = EvalTempDir("bad");
   struct Case {
