@@ -37,6 +37,21 @@ mpc:
                               # (CalcMpcIntervalCount in config/controller_config.h).
   sqp_iterations: 1           # SQP iterations per MPC call (real-time iteration), integer
                               # [1, 50]. OCS2 runtimeMaxNumIterations.
+  sqp_threads: 1              # threads that linearise the SQP's stages, the mpc thread included,
+                              # integer [1, 16]. The workers inherit the scheduling of the
+                              # thread that builds the controller (in surefootd the main thread:
+                              # not SCHED_FIFO, not pinned), so more than one helps only where a
+                              # core is idle. OCS2 nThreads.
+  sqp_iterations_on_replan: 3  # SQP iterations of the first MPC call after the probing walk
+                               # changed its motion plan (probing/probing_machine.h, a revision:
+                               # a lift-off, a press, LEG_UP after a collapse), integer [1, 50].
+                               # One real-time iteration from a warm start that an unforeseen
+                               # change (a pressed foot's force gone) has made far from the
+                               # optimum overshoots: on tests/probing/plank_end.yaml the plan's
+                               # normal forces swung between -450 and +380 N each call for 0.4 s
+                               # and the base rolled 0.58 rad; with 3 they stayed 20-105 N and
+                               # the tilt 0.21 rad. Fewer than sqp_iterations count as that.
+                               # Project (3: the first value tried; 2 was not).
   friction_coefficient: 0.5   # mu_c of the friction cone, (0, 2]. Paper II-B.5.
   support_polygon_margin_m: 0.02  # alpha, inward offset of the support polygon, m, [0, 0.2].
                                   # Paper II-C eq. (support polygon); value: project.
@@ -107,6 +122,15 @@ probing:
   descend_speed_mps: 0.1        # late contact: the foot keeps descending this fast, m/s, (0, 2].
   descend_depth_m: 0.15         # ... at most this far below the expected foothold (the leg's
                                 # extension usually stops it first), m, (0, 0.5].
+  blocked_contact_m: 0.05       # a foot that rests at least this far above the deepest point of
+                                # its descent once the descent's dwell is over stands on
+                                # something: contact, even where the contact force stayed under
+                                # contact_force_threshold_n (a blocked swing foot pushes only
+                                # what the swing's stiffness gives: on the plank field, seed 5,
+                                # a foot on its safe foothold 15 cm above that point read
+                                # 28-29.6 N for 0.4 s and was taken for a foothold gone). The
+                                # probe's presses, not this, then test the foothold. m, (0, 0.5].
+                                # Project (a free foot is within 1 cm of its reference there).
   settle_s: 0.2                 # from contact to the first envelope force, s, [0, 5]: the
                                 # base moves to probe_support_margin_m meanwhile.
   probe_support_margin_m: 0.03  # while pressing, the CoM is this far inside the other three

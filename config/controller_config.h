@@ -37,6 +37,8 @@ struct MpcConfig {
   double horizon_s = 1.0;
   double dt_s = 0.015;
   int sqp_iterations = 1;                  ///< real-time iterations per MPC call
+  int sqp_threads = 1;                     ///< threads of the SQP's linearisation, caller included
+  int sqp_iterations_on_replan = 3;        ///< the probing walk's first call after a plan change
   double friction_coefficient = 0.5;       ///< mu_c of the friction cone
   double support_polygon_margin_m = 0.02;  ///< alpha: inward offset of the support polygon
   double max_normal_force_n = 400.0;       ///< contact force limit (upper bound of f_n)
@@ -78,6 +80,7 @@ struct ProbingConfig {
   double press_depth_m = 0.02;         ///< swings aim this far below the expected foothold, m
   double descend_speed_mps = 0.1;      ///< late contact: the foot keeps descending this fast, m/s
   double descend_depth_m = 0.15;       ///< ... at most this far below the expected foothold, m
+  double blocked_contact_m = 0.05;     ///< a foot resting this far above its descent's end: contact
   double settle_s = 0.2;               ///< from contact to the first envelope force, s
   /// While pressing: CoM distance inside the other legs' triangle, nearest the probing foot, m.
   double probe_support_margin_m = 0.03;
