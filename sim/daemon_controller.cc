@@ -85,6 +85,9 @@ void DaemonController::Reset(const hal::RobotState& /*state*/) {
   walk_sent_ = false;
   walk_started_ = false;
   walk_ended_ = false;
+  safety_fault_s_ = -1.0;
+  safety_fault_ = daemon::Fault::kNone;
+  safety_fault_joint_ = -1;
   reports_.clear();
   events_.clear();
   to_times_.clear();
@@ -107,6 +110,9 @@ void DaemonController::Reset(const hal::RobotState& /*state*/) {
 }
 
 void DaemonController::Command(const daemon::ValidatedCommand& command) {
+  // As the DDS bridge does: an e-stop is acted on first, as a request to the rt loop (the
+  // sequencer takes it as latched already), and queued after.
+  if (command.kind == daemon::CommandKind::kEStop && scheduler_) scheduler_->RequestEStop();
   daemon::ValidatedCommand numbered = command;
   numbered.id = ++commands_sent_;
   commands_.Push(numbered);  // in order; a full queue (32 unapplied commands) drops it
@@ -127,6 +133,12 @@ void DaemonController::Step(std::chrono::nanoseconds t, const hal::RobotState& s
   }
   *command = scheduler_->Tick(t, state).command;
   const daemon::ControlMode now = scheduler_->state().mode;
+  const daemon::SafetyStatus& safety = scheduler_->state().safety;
+  if (safety.damping && safety_fault_s_ < 0.0) {
+    safety_fault_s_ = Seconds(t);
+    safety_fault_ = safety.reason;
+    safety_fault_joint_ = safety.reason_joint;
+  }
   if (walk_sent_ && now == daemon::ControlMode::kWalking) walk_started_ = true;
   if (walk_started_ && now != daemon::ControlMode::kWalking) walk_ended_ = true;
   // A probing walk stranded on three legs (no ground at a safe foothold) has stopped too, though
@@ -306,7 +318,19 @@ std::string DaemonController::MetricsJson() const {
          << Number(r.displacement_m) << ", \"verdict\": \"" << probing::ToString(r.verdict) << "\"}";
   }
   json << (reports_.empty() ? "]\n" : "\n    ]\n");
-  json << "  }";
+  json << "  },\n";
+  // What ended a walk that the rt loop left for the damping mode: the supervisor's first fault.
+  json << "  \"safety_fault\": ";
+  if (safety_fault_s_ < 0.0) {
+    json << "null";
+  } else {
+    const bool joint = safety_fault_joint_ >= 0 && safety_fault_joint_ < hal::kNumJoints;
+    json << "{\"time_s\": " << Number(safety_fault_s_) << ", \"fault\": \""
+         << daemon::ToString(safety_fault_) << "\", \"joint\": "
+         << (joint ? "\"" + robot_.joints[static_cast<std::size_t>(safety_fault_joint_)].name + "\""
+                   : std::string("null"))
+         << "}";
+  }
   return json.str();
 }
 

@@ -65,7 +65,8 @@ class DaemonController final : public Controller {
             hal::RobotCommand* command) override;
   /// An operator's command, as the DDS bridge would hand it on once validated (the caller
   /// validates: daemon::CommandValidator); the Sequencer applies it at its next step. Commands
-  /// given between two supervisor steps: the latest wins, as with the bridge.
+  /// given between two supervisor steps: the latest wins, as with the bridge. An e-stop is also
+  /// requested from the rt loop at once (LockStepScheduler::RequestEStop), as the bridge does.
   void Command(const daemon::ValidatedCommand& command);
   std::string_view name() const override { return "daemon"; }
   std::vector<std::string> TelemetryColumnNames() const override;
@@ -114,6 +115,11 @@ class DaemonController final : public Controller {
   bool walk_sent_ = false;
   bool walk_started_ = false;  // the rt loop walked after the scenario's walk was sent
   bool walk_ended_ = false;    // ... and then stopped walking on its own
+  // The safety supervisor's first latched fault (daemon/safety_supervisor.h): when, which, and
+  // the joint it concerns (-1: none or all); metrics.json's "safety_fault".
+  double safety_fault_s_ = -1.0;
+  daemon::Fault safety_fault_ = daemon::Fault::kNone;
+  int safety_fault_joint_ = -1;
   std::optional<daemon::Sequencer> sequencer_;
   std::optional<daemon::LockStepScheduler> scheduler_;
 };

@@ -100,5 +100,28 @@ TEST(DaemonControllerTest, StandsBeforeItsFirstStepEnds) {
   EXPECT_FALSE(rig.controller().state().safety.damping);
 }
 
+// metrics.json says what ended a walk that fell after the safety supervisor latched: its first
+// fault and when (here an e-stop, through the command queue as the DDS bridge would send it).
+TEST(DaemonControllerTest, MetricsNameTheSafetyFaultThatLatchedAndWhen) {
+  StandRig rig(model::NominalStanceJoints());
+  for (int cycle = 0; cycle < 250; ++cycle) rig.Cycle();  // 1 s
+  EXPECT_NE(rig.controller().MetricsJson().find("\"safety_fault\": null"), std::string::npos);
+  daemon::ValidatedCommand estop;
+  estop.kind = daemon::CommandKind::kEStop;
+  rig.controller().Command(estop);
+  for (int cycle = 0; cycle < 25; ++cycle) rig.Cycle();  // 0.1 s
+  ASSERT_TRUE(rig.controller().state().safety.damping);
+  const std::string json = rig.controller().MetricsJson();
+  const std::string expected = "\"fault\": \"" +
+                               std::string(daemon::ToString(daemon::Fault::kEStop)) +
+                               "\", \"joint\": null}";
+  EXPECT_NE(json.find(expected), std::string::npos) << json.substr(json.find("safety_fault"));
+  const std::size_t at = json.find("\"safety_fault\": {\"time_s\": ");
+  ASSERT_NE(at, std::string::npos);
+  const double t = std::stod(json.substr(at + std::string("\"safety_fault\": {\"time_s\": ").size()));
+  EXPECT_GT(t, 0.99);  // latched within the cycles after the command, not before
+  EXPECT_LT(t, 1.02);
+}
+
 }  // namespace
 }  // namespace surefoot::sim
