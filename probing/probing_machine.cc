@@ -168,6 +168,8 @@ void ProbingMachine::Start(const ProbingInput& in, const Vector2& direction_B) {
   trusted_load_.fill(std::numeric_limits<double>::infinity());
   trusted_load_prev_ = trusted_load_;
   collapsed_leg_ = -1;
+  interrupted_leg_ = -1;
+  returning_interrupted_ = false;
   retake_ = false;
   resume_index_ = 0;
   retakes_in_stride_.fill(0);
@@ -499,8 +501,17 @@ void ProbingMachine::UpdateAir(const ProbingInput& in) {
     motion_.num_air = 0;
     ++motion_.revision;
     if (phase(leg_) == LegPhase::kReturnSafe) {
+      if (returning_interrupted_) {
+        // The kept-down foot is back on its safe foothold: what follows is decided for the
+        // collapsed leg, as after its own return.
+        returning_interrupted_ = false;
+        Enter(leg_, LegPhase::kStance, in.t);
+        leg_ = collapsed_leg_;
+      }
       if (collapsed_leg_ >= 0 && collapsed_leg_ != leg_) {
         StartRecovery(in);
+      } else if (leg_ == collapsed_leg_ && interrupted_leg_ >= 0) {
+        StartInterruptedReturn(in);
       } else if (leg_ == collapsed_leg_ && stop_reason_ == StopReason::kStanceCollapse &&
                  retakes_in_stride_[static_cast<std::size_t>(leg_)] <
                      settings_.probing.stance_collapse_retakes) {
@@ -738,12 +749,27 @@ void ProbingMachine::StartRecovery(const ProbingInput& in) {
   trusted_load_[l] = trusted_load_prev_[l];
   ++return_safe_count_;
   Emit({in.t, EventKind::kReturnSafe, leg_, phase(leg_), LegPhase::kReturnSafe, StopReason::kStanceCollapse});
+  ShiftThenReturn(in, p_safe_[l]);
+}
+
+void ProbingMachine::StartInterruptedReturn(const ProbingInput& in) {
+  Enter(leg_, LegPhase::kStance, in.t);  // the collapsed foot stands again
+  leg_ = interrupted_leg_;
+  interrupted_leg_ = -1;
+  returning_interrupted_ = true;
+  trusted_load_[static_cast<std::size_t>(leg_)] = interrupted_trust_;  // back where it was trusted
+  ++return_safe_count_;
+  Emit({in.t, EventKind::kReturnSafe, leg_, phase(leg_), LegPhase::kReturnSafe, StopReason::kStanceCollapse});
+  ShiftThenReturn(in, p_safe_[static_cast<std::size_t>(leg_)]);
+}
+
+void ProbingMachine::ShiftThenReturn(const ProbingInput& in, const Vector3& p_target) {
   Enter(leg_, LegPhase::kReturnSafe, in.t);
   ClearProbing();
   // First the base into the triangle of the other three, as MOVE does.
   sub_ = Sub::kShift;
   t_sub_ = in.t;
-  p_probe_ = p_safe_[l];
+  p_probe_ = p_target;
   const Vector6 pose = BasePoseAt(in.t);
   motion_.base_begin = pose;
   motion_.base_end = SupportPose(in, p_probe_, settings_.probing.support_margin_m);
@@ -811,9 +837,28 @@ void ProbingMachine::CheckStanceCollapse(const ProbingInput& in) {
     const LegPhase p = phase(leg_);
     const bool foot_moved = attempt_ > 0 || p == LegPhase::kDetectContact || p == LegPhase::kProbe ||
                             p == LegPhase::kProbeAround || p == LegPhase::kLegUp;
+    const bool pressing =
+        (p == LegPhase::kProbe || p == LegPhase::kProbeAround) && sub_ == Sub::kPress;
     if (p == LegPhase::kReturnSafe) {
       stop_reason_ = StopReason::kStanceCollapse;  // the recovery follows its touch-down
       status_.stop_reason = stop_reason_;
+    } else if (pressing) {
+      // The pressing foot stands on ground that has held what it was pressed with so far; lifted
+      // now, it would leave the robot on the sinking foot and two others. It stays down as a
+      // support, the press released, trusted with what it held; the sinking foot goes back
+      // first, then this one to its own safe foothold.
+      stop_reason_ = StopReason::kStanceCollapse;
+      status_.stop_reason = stop_reason_;
+      const auto l = static_cast<std::size_t>(leg_);
+      double held = std::max(0.0, in.f_WF[l].dot(in.normal_W));
+      for (int k = 0; k < holds_done_; ++k) {
+        const double normal = applied_[static_cast<std::size_t>(k)].dot(in.normal_W);
+        if (std::isfinite(normal)) held = std::max(held, normal);
+      }
+      interrupted_trust_ = trusted_load_[l];
+      trusted_load_[l] = held;
+      interrupted_leg_ = leg_;
+      StartRecovery(in);
     } else if (foot_moved) {
       StartReturnSafe(in, StopReason::kStanceCollapse);
     } else {

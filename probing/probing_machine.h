@@ -47,7 +47,10 @@
 /// threshold during another leg's turn (its foothold held the probe but not the load that came
 /// later) ends the walk safely too: the probing foot goes back to its latest safe foothold, then
 /// the base moves into the triangle of the other three and the foot that sank goes back to its
-/// previous safe foothold (RETURN_SAFE of that leg); then that leg takes its turn again (up to
+/// previous safe foothold (RETURN_SAFE of that leg). If the probing foot was pressing (on the
+/// ground, the foothold holding so far) it stays down as a support instead, the press released:
+/// the foot that sank goes back first, then the probing foot to its latest safe foothold, each
+/// after the base has moved into the triangle of the other three. Then that leg takes its turn again (up to
 /// stance_collapse_retakes times per leg and stride) and the walk goes on with the turn it
 /// interrupted, or, past that count, the walk stops.
 ///
@@ -244,6 +247,8 @@ class ProbingMachine {
   void CheckStanceCollapse(const ProbingInput& in);
   /// How far stance foot `i` moved since the turn began, relative to the other stance feet, m.
   double StanceFootMotion(const std::array<Vector3, kNumLegs>& p_WF, int i) const;
+  void ShiftThenReturn(const ProbingInput& in, const Vector3& p_target);
+  void StartInterruptedReturn(const ProbingInput& in);
   void StartRecovery(const ProbingInput& in);
   /// The leg that gave way is back on its previous safe foothold: it takes its turn again, then
   /// the interrupted turn follows.
@@ -305,6 +310,11 @@ class ProbingMachine {
   std::array<double, kNumLegs> trusted_load_prev_{};
   double probed_load_ = 0.0;  // this turn's foothold: the largest normal force it held, N
   int collapsed_leg_ = -1;  // a stance foothold gave way: that leg goes back to p_safe_prev_
+  // A pressing leg kept down as a support while the collapsed leg goes back; it returns to its
+  // own safe foothold after (returning_interrupted_ while it does).
+  int interrupted_leg_ = -1;
+  bool returning_interrupted_ = false;
+  double interrupted_trust_ = 0.0;  // its trusted load at its safe foothold
   bool retake_ = false;     // this turn is a retake after a stance collapse
   int resume_index_ = 0;    // order_index_ of the turn the stance collapse interrupted
   std::array<int, kNumLegs> retakes_in_stride_{};

@@ -373,10 +373,43 @@ TEST_F(ProbingMachineTest, StanceFootGivingWayWhileAnotherLegProbesReturnsBothAn
   ASSERT_TRUE(Run([&] { return !rig_.machine().walking(); }, 20.0));
   EXPECT_EQ(log_.Count(EventKind::kStanceCollapse), 1);
   EXPECT_EQ(rig_.machine().status().stop_reason, StopReason::kStanceCollapse);
-  // The probing foot first, then FR, each back where it last stood safely.
+  // Each back where it last stood safely (FR first: APressingFootStaysDown... below).
   EXPECT_LT((rig_.feet()[kRL] - safe).norm(), kContactTolerance);
   EXPECT_TRUE(log_.Saw(0, LegPhase::kReturnSafe));
   EXPECT_LT((rig_.feet()[0] - fr).norm(), kContactTolerance);
+  EXPECT_EQ(rig_.machine().return_safe_count(), 2u);
+}
+
+// A foot that was pressing when a stance foothold gave way is on ground that has held so far:
+// it stays down as a support (the press released) while the sunken foot goes back, and only
+// then returns to its own safe foothold. Lifting it first would leave the robot on the sinking
+// foot and two others (the plank suite at 9bf47c5, seed 5, fell so).
+TEST_F(ProbingMachineTest, APressingFootStaysDownWhileTheSunkenStanceFootGoesBackFirst) {
+  const Vector3 safe = rig_.feet()[kRL];
+  const Vector3 fr = rig_.feet()[0];
+  rig_.Start();
+  ASSERT_TRUE(Run([&] { return rig_.machine().phase(kRL) == LegPhase::kProbe; }, 10.0));
+  const Vector3 pressed = rig_.feet()[kRL];
+  rig_.DisplaceFoot(0, Vector3(0.0, 0.0, -0.05));  // FR's foothold drops
+  ASSERT_TRUE(Run([&] { return log_.Count(EventKind::kStanceCollapse) == 1; }, 1.0));
+  EXPECT_EQ(rig_.machine().motion().num_forces, 0);  // the press is released
+  EXPECT_EQ(rig_.machine().phase(kRL), LegPhase::kStance);
+  EXPECT_EQ(rig_.machine().phase(0), LegPhase::kReturnSafe);
+  // Until FR stands again, RL does not move.
+  bool fr_back = false;
+  ASSERT_TRUE(Run(
+      [&] {
+        EXPECT_LT((rig_.feet()[kRL] - pressed).norm(), 1e-9) << "t " << rig_.t();
+        fr_back = rig_.machine().phase(0) == LegPhase::kStance;
+        return fr_back;
+      },
+      20.0));
+  EXPECT_LT((rig_.feet()[0] - fr).norm(), kContactTolerance);
+  EXPECT_EQ(rig_.machine().phase(kRL), LegPhase::kReturnSafe);  // now RL goes back
+  ASSERT_TRUE(Run([&] { return !rig_.machine().walking(); }, 20.0));
+  EXPECT_LT((rig_.feet()[kRL] - safe).norm(), kContactTolerance);
+  EXPECT_LT((rig_.feet()[0] - fr).norm(), kContactTolerance);
+  EXPECT_EQ(rig_.machine().status().stop_reason, StopReason::kStanceCollapse);
   EXPECT_EQ(rig_.machine().return_safe_count(), 2u);
 }
 
