@@ -31,6 +31,22 @@ Disc DiscOf(double radius, double resolution) {
   return d;
 }
 
+// Calls f(di, dj, height) for each cell of `disc` around (i, j) that lies on the map and has a
+// known height, row by row.
+template <typename F>
+void ForEachKnownInDisc(const ElevationMap& map, const Disc& disc, int i, int j, F&& f) {
+  for (int di = -disc.reach; di <= disc.reach; ++di) {
+    for (int dj = -disc.reach; dj <= disc.reach; ++dj) {
+      if (di * di + dj * dj > disc.r2_cells) continue;
+      const int ii = i + di, jj = j + dj;
+      if (ii < 0 || ii >= map.rows || jj < 0 || jj >= map.cols) continue;
+      const double hn = map.height(ii, jj);
+      if (!std::isfinite(hn)) continue;
+      f(di, dj, hn);
+    }
+  }
+}
+
 // Terrain-only criteria of map cell (i, j): missing, uncertain, edge, rough, steep.
 CellVerdict JudgeTerrain(const ElevationMap& map, const VfaSettings& s, const Disc& edge,
                          const Disc& rough, int i, int j) {
@@ -54,35 +70,21 @@ CellVerdict JudgeTerrain(const ElevationMap& map, const VfaSettings& s, const Di
   Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
   Eigen::Vector3d r = Eigen::Vector3d::Zero();
   int n = 0;
-  for (int di = -rough.reach; di <= rough.reach; ++di) {
-    for (int dj = -rough.reach; dj <= rough.reach; ++dj) {
-      if (di * di + dj * dj > rough.r2_cells) continue;
-      const int ii = i + di, jj = j + dj;
-      if (ii < 0 || ii >= map.rows || jj < 0 || jj >= map.cols) continue;
-      const double hn = map.height(ii, jj);
-      if (!std::isfinite(hn)) continue;
-      const Eigen::Vector3d phi(di, dj, 1.0);
-      N.noalias() += phi * phi.transpose();
-      r.noalias() += phi * (hn - h);
-      ++n;
-    }
-  }
+  ForEachKnownInDisc(map, rough, i, j, [&](int di, int dj, double hn) {
+    const Eigen::Vector3d phi(di, dj, 1.0);
+    N.noalias() += phi * phi.transpose();
+    r.noalias() += phi * (hn - h);
+    ++n;
+  });
   if (n < 3) return CellVerdict::kRough;  // cannot tell: treat as rough
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(N);
   if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return CellVerdict::kRough;
   const Eigen::Vector3d coef = ldlt.solve(r);
   double worst = 0.0;
-  for (int di = -rough.reach; di <= rough.reach; ++di) {
-    for (int dj = -rough.reach; dj <= rough.reach; ++dj) {
-      if (di * di + dj * dj > rough.r2_cells) continue;
-      const int ii = i + di, jj = j + dj;
-      if (ii < 0 || ii >= map.rows || jj < 0 || jj >= map.cols) continue;
-      const double hn = map.height(ii, jj);
-      if (!std::isfinite(hn)) continue;
-      const double fit = coef.x() * di + coef.y() * dj + coef.z();
-      worst = std::max(worst, std::abs(hn - h - fit));
-    }
-  }
+  ForEachKnownInDisc(map, rough, i, j, [&](int di, int dj, double hn) {
+    const double fit = coef.x() * di + coef.y() * dj + coef.z();
+    worst = std::max(worst, std::abs(hn - h - fit));
+  });
   if (worst > s.max_roughness_m) return CellVerdict::kRough;
   const double gradient = std::hypot(coef.x(), coef.y()) / map.resolution;
   if (std::atan(gradient) > s.max_slope_rad) return CellVerdict::kSteep;

@@ -67,51 +67,18 @@ void free(void* p) { __libc_free(p); }
 namespace surefoot::mpc {
 namespace {
 
-TEST(SqpNoAllocationTest, SolveAllocatesNothingAfterConstruction) {
-  const config::MpcConfig mpc = testing::TestMpcConfig();
+// The crawl's problem from the nominal stance, 10 cm ahead.
+OptimalControlProblem CrawlProblem(const config::MpcConfig& mpc, const StateVector& x) {
   OptimalControlProblem problem = MakeLocomotionProblem(testing::AliengoCentroidal(), mpc);
-  StateVector x = testing::NominalStandingState();
   config::GaitConfig gait;
   CrawlRequest request;
   request.base_displacement_B = Vector3(0.1, 0.0, 0.0);
   problem.plan = MakeCrawlPlan(testing::AliengoCentroidal(), x, 0.0, gait, request);
-  // FR probes: support polygon from its lift-off, a probing force after its touch-down.
-  problem.plan.probing.leg = 0;
-  problem.plan.probing.support_polygon_begin = 0.5;
-  problem.plan.probing.support_polygon_end = 1.5;
-  problem.plan.probing.forces[0] = {1.0, 1.5, Vector3(0.0, 0.0, 80.0)};
-  problem.plan.probing.num_forces = 1;
-  SqpSettings settings;
-  settings.iterations = 2;
-  SqpSolver solver(problem, mpc, settings);
-  // Closed loop through the swing, the probing stance and the next leg's swing; the line search
-  // back-tracks on some of these calls.
-  g_counting = true;
-  int usable = 0;
-  for (int i = 0; i < 40; ++i) {
-    const double t = 0.05 * i;
-    usable += IsUsable(solver.Solve(t, x)) ? 1 : 0;
-    x = solver.policy().CalcState(t + 0.05);
-  }
-  g_counting = false;
-  EXPECT_EQ(usable, 40);
-  EXPECT_EQ(g_news.load(), 0);
-  EXPECT_EQ(g_mallocs.load(), 0);
+  return problem;
 }
 
-// With a worker thread linearising half the stages: the pool's hand-off allocates nothing either.
-TEST(SqpNoAllocationTest, SolveWithTwoThreadsAllocatesNothingAfterConstruction) {
-  const config::MpcConfig mpc = testing::TestMpcConfig();
-  OptimalControlProblem problem = MakeLocomotionProblem(testing::AliengoCentroidal(), mpc);
-  StateVector x = testing::NominalStandingState();
-  config::GaitConfig gait;
-  CrawlRequest request;
-  request.base_displacement_B = Vector3(0.1, 0.0, 0.0);
-  problem.plan = MakeCrawlPlan(testing::AliengoCentroidal(), x, 0.0, gait, request);
-  SqpSettings settings;
-  settings.iterations = 2;
-  settings.threads = 2;
-  SqpSolver solver(problem, mpc, settings);
+// 40 closed-loop calls from x, counting allocations: every call usable, none allocates.
+void ExpectClosedLoopAllocatesNothing(SqpSolver& solver, StateVector x) {
   g_news = 0;
   g_mallocs = 0;
   g_counting = true;
@@ -125,6 +92,36 @@ TEST(SqpNoAllocationTest, SolveWithTwoThreadsAllocatesNothingAfterConstruction) 
   EXPECT_EQ(usable, 40);
   EXPECT_EQ(g_news.load(), 0);
   EXPECT_EQ(g_mallocs.load(), 0);
+}
+
+TEST(SqpNoAllocationTest, SolveAllocatesNothingAfterConstruction) {
+  const config::MpcConfig mpc = testing::TestMpcConfig();
+  const StateVector x = testing::NominalStandingState();
+  OptimalControlProblem problem = CrawlProblem(mpc, x);
+  // FR probes: support polygon from its lift-off, a probing force after its touch-down.
+  problem.plan.probing.leg = 0;
+  problem.plan.probing.support_polygon_begin = 0.5;
+  problem.plan.probing.support_polygon_end = 1.5;
+  problem.plan.probing.forces[0] = {1.0, 1.5, Vector3(0.0, 0.0, 80.0)};
+  problem.plan.probing.num_forces = 1;
+  SqpSettings settings;
+  settings.iterations = 2;
+  SqpSolver solver(problem, mpc, settings);
+  // Closed loop through the swing, the probing stance and the next leg's swing; the line search
+  // back-tracks on some of these calls.
+  ExpectClosedLoopAllocatesNothing(solver, x);
+}
+
+// With a worker thread linearising half the stages: the pool's hand-off allocates nothing either.
+TEST(SqpNoAllocationTest, SolveWithTwoThreadsAllocatesNothingAfterConstruction) {
+  const config::MpcConfig mpc = testing::TestMpcConfig();
+  const StateVector x = testing::NominalStandingState();
+  OptimalControlProblem problem = CrawlProblem(mpc, x);
+  SqpSettings settings;
+  settings.iterations = 2;
+  settings.threads = 2;
+  SqpSolver solver(problem, mpc, settings);
+  ExpectClosedLoopAllocatesNothing(solver, x);
 }
 
 TEST(SqpNoAllocationTest, TheCounterSeesEigenHeapAllocations) {
