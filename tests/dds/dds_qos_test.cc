@@ -162,7 +162,19 @@ TEST_F(QosTest, TelemetryReaderKeepsOnlyTheLatestSample) {
     telemetry.cycle = cycle;
     ASSERT_EQ(writer.Write(telemetry), DDS_RETCODE_OK);
   }
-  std::this_thread::sleep_for(milliseconds(300));
+  // Until the latest sample has arrived (read, not taken: on a loaded machine delivery takes
+  // longer than any fixed wait), the reader's history holding one sample then, it replaced the
+  // four before it.
+  const auto latest_cycle = [&reader]() -> std::uint64_t {
+    void* samples[1] = {nullptr};
+    dds_sample_info_t infos[1];
+    const dds_return_t n = dds_read(reader.handle(), samples, infos, 1, 1);
+    std::uint64_t latest = 0;
+    if (n > 0 && infos[0].valid_data) latest = static_cast<const surefoot_Telemetry*>(samples[0])->cycle;
+    if (n > 0) dds_return_loan(reader.handle(), samples, n);
+    return latest;
+  };
+  EXPECT_TRUE(Eventually([&] { return latest_cycle() == 5; }, seconds(5)));
   int taken = 0;
   std::uint64_t cycle = 0;
   reader.TakeEach([&](const surefoot_Telemetry& t, const dds_sample_info_t&) {
