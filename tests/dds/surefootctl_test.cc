@@ -305,9 +305,12 @@ TEST_F(SurefootctlBridgeTest, WalkStopsTheRobotOnCtrlC) {
   EXPECT_EQ(robot_.last_received().kind, CommandKind::kWalk);
 }
 
+// The lease: 0.8 s, not shorter. With 0.2 s a loaded 2-core machine (CI beside two simulation
+// suites) once delayed the walker's own liveliness past its lease before the test saw the walk
+// start: the bridge rightly stopped that walk, and the test failed for a reason it does not test.
 TEST_F(SurefootctlBridgeTest, KilledWalkerIsStoppedByTheBridge) {
   Stand();
-  auto walk = StartWalk({"--lease", "0.2"});
+  auto walk = StartWalk({"--lease", "0.8"});
   walk->Signal(SIGKILL);
   walk->Wait(seconds(5));
   EXPECT_TRUE(Eventually([&] { return robot_.mode() == OperatorMode::kStanding; }, seconds(3)));
@@ -317,7 +320,7 @@ TEST_F(SurefootctlBridgeTest, KilledWalkerIsStoppedByTheBridge) {
 
 TEST_F(SurefootctlBridgeTest, FrozenWalkerIsStoppedAndThenEndsWithCodeFive) {
   Stand();
-  auto walk = StartWalk({"--lease", "0.2"});
+  auto walk = StartWalk({"--lease", "0.8"});  // as above
   walk->Signal(SIGSTOP);
   EXPECT_TRUE(Eventually([&] { return robot_.mode() == OperatorMode::kStanding; }, seconds(3)));
   EXPECT_EQ(robot_.stops(), 1);
