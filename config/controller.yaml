@@ -156,8 +156,9 @@ probing:
                                 # showed) up to this many times per leg and stride, after which
                                 # the walk stops. Integer [0, 10]; 0: the walk stops at once, as
                                 # the paper's RETURN_SAFE ends the walk (II-D). 0 is what the
-                                # plank evaluation in the README measured; with 1 the seeds that
-                                # stopped there walked 0-21 cm further and none crossed.
+                                # plank evaluation in the README measured; with 1 (at da4d61c,
+                                # the five seeds that stopped there) two crossed, two stopped
+                                # a little later and one fell.
 
 estimation:
   contact_force_threshold_n: 30.0  # normal force that counts as contact, N, (0, 1000]. Paper
