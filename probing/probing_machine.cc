@@ -604,11 +604,7 @@ void ProbingMachine::PointDone(const ProbingInput& in) {
   if (point_ == 0) {
     p_foothold_contact_ = p_contact_;
     // What the foothold was shown to hold: the largest normal force of the holds.
-    probed_load_ = 0.0;
-    for (const Vector3& f : applied_) {
-      const double normal = f.dot(in.normal_W);
-      if (std::isfinite(normal)) probed_load_ = std::max(probed_load_, normal);
-    }
+    probed_load_ = LargestHeldNormal(in.normal_W);
     if (n == 0) {
       LegDone(in, p_contact_);
       return;
@@ -850,13 +846,9 @@ void ProbingMachine::CheckStanceCollapse(const ProbingInput& in) {
       stop_reason_ = StopReason::kStanceCollapse;
       status_.stop_reason = stop_reason_;
       const auto l = static_cast<std::size_t>(leg_);
-      double held = std::max(0.0, in.f_WF[l].dot(in.normal_W));
-      for (int k = 0; k < holds_done_; ++k) {
-        const double normal = applied_[static_cast<std::size_t>(k)].dot(in.normal_W);
-        if (std::isfinite(normal)) held = std::max(held, normal);
-      }
       interrupted_trust_ = trusted_load_[l];
-      trusted_load_[l] = held;
+      trusted_load_[l] =
+          std::max({0.0, in.f_WF[l].dot(in.normal_W), LargestHeldNormal(in.normal_W)});
       interrupted_leg_ = leg_;
       StartRecovery(in);
     } else if (foot_moved) {
@@ -906,6 +898,15 @@ void ProbingMachine::Report(const ProbingInput& in, ProbeVerdict verdict) {
   }
   r.displacement_m = verdict == ProbeVerdict::kNoContact ? 0.0 : max_displacement_;
   r.verdict = verdict;
+}
+
+double ProbingMachine::LargestHeldNormal(const Vector3& normal_W) const {
+  double largest = 0.0;
+  for (const Vector3& f : applied_) {  // the holds not completed yet are NaN (StartPress)
+    const double normal = f.dot(normal_W);
+    if (std::isfinite(normal)) largest = std::max(largest, normal);
+  }
+  return largest;
 }
 
 void ProbingMachine::ClearProbing() {

@@ -255,6 +255,8 @@ class ProbingMachine {
   void ResumeAfterRecovery(const ProbingInput& in);
   bool ReadyToLift(const ProbingInput& in) const;
   void Report(const ProbingInput& in, ProbeVerdict verdict);
+  /// The largest normal force (along normal_W) of the press's completed holds, 0 if none.
+  double LargestHeldNormal(const Vector3& normal_W) const;
   void ClearProbing();
 
   // Geometry helpers.
