@@ -171,6 +171,10 @@ void ProbingMachine::Start(const ProbingInput& in, const Vector2& direction_B) {
   interrupted_leg_ = -1;
   returning_interrupted_ = false;
   retake_ = false;
+  safe_attempt_.fill(-1);  // the start's footholds were not probed
+  retake_attempt_.fill(-1);
+  safe_target_id_.fill(0);
+  stride_target_id_ = 0;
   resume_index_ = 0;
   retakes_in_stride_.fill(0);
   p_turn_start_ = in.p_WF;
@@ -322,6 +326,7 @@ void ProbingMachine::PreOpt(const ProbingInput& in) {
     const Vector3 ground = OnPlane(in, target.head<3>());
     target[2] = ground.z() - geometry_.foot_radius + settings_.gait.nominal_height_m;
     stride_target_ = target;
+    ++stride_target_id_;
   }
   const Eigen::Matrix3d R = RotationOf(stride_target_);
   for (int i = 0; i < kNumLegs; ++i) {
@@ -375,6 +380,23 @@ void ProbingMachine::TakeResponse(const ProbingInput& in, const StrideResponse* 
     for (int k = 0; k < num_alternatives_; ++k) {
       alternatives_[static_cast<std::size_t>(k)] =
           OnPlane(in, p_probe_ + (k + 1) * settings_.probing.alternative_spacing_m * ahead);
+    }
+    const auto l = static_cast<std::size_t>(leg_);
+    if (retake_ && retake_attempt_[l] > 0) {
+      // A retake has the interrupted turn's stride target, so the same footholds: it goes on
+      // after the one that gave way, as after a collapse under the probe (counted among the
+      // alternatives used; the probe reports show the attempt).
+      const int from = retake_attempt_[l];
+      retake_attempt_[l] = -1;
+      if (from > num_alternatives_) {
+        Finish(in, StopReason::kAlternativesExhausted);  // the foot is on its safe foothold
+        return;
+      }
+      attempt_ = from;
+      alternatives_used_ += static_cast<std::uint64_t>(from);
+      point_ = 0;
+      Send(in);
+      return;
     }
   }
   sequence_ = mpc::MakeProbingSequence(envelope, in.t, settings_.probing);
@@ -668,6 +690,9 @@ void ProbingMachine::LegDone(const ProbingInput& in, const Vector3& p_foothold) 
   const auto l = static_cast<std::size_t>(leg_);
   p_safe_prev_[l] = p_safe_[l];
   p_safe_[l] = p_foothold;
+  safe_attempt_[l] = attempt_;
+  safe_target_id_[l] = stride_target_id_;
+  retake_attempt_[l] = -1;
   trusted_load_prev_[l] = trusted_load_[l];
   trusted_load_[l] = probed_load_;
   Enter(leg_, LegPhase::kStance, in.t);
@@ -741,6 +766,7 @@ void ProbingMachine::StartRecovery(const ProbingInput& in) {
   if (leg_ >= 0) Enter(leg_, LegPhase::kStance, in.t);
   leg_ = collapsed_leg_;
   const auto l = static_cast<std::size_t>(leg_);
+  retake_attempt_[l] = safe_target_id_[l] == stride_target_id_ ? safe_attempt_[l] + 1 : -1;
   p_safe_[l] = p_safe_prev_[l];  // the foothold it goes back to
   trusted_load_[l] = trusted_load_prev_[l];
   ++return_safe_count_;

@@ -51,8 +51,9 @@
 /// ground, the foothold holding so far) it stays down as a support instead, the press released:
 /// the foot that sank goes back first, then the probing foot to its latest safe foothold, each
 /// after the base has moved into the triangle of the other three. Then that leg takes its turn again (up to
-/// stance_collapse_retakes times per leg and stride) and the walk goes on with the turn it
-/// interrupted, or, past that count, the walk stops.
+/// stance_collapse_retakes times per leg and stride; the retake starts at the alternative after the
+/// one that gave way, not at footholds of that turn that already failed) and the walk goes on
+/// with the turn it interrupted, or, past that count (or with no alternative left), the walk stops.
 ///
 /// The machine's output is a MotionPlan (what the MPC is to do, which probing::ProbingWalker
 /// renders into the MPC's plan), the StrideRequest it posts, and its reports and events.
@@ -318,6 +319,17 @@ class ProbingMachine {
   bool returning_interrupted_ = false;
   double interrupted_trust_ = 0.0;  // its trusted load at its safe foothold
   bool retake_ = false;     // this turn is a retake after a stance collapse
+  // Which attempt of its turn gave each leg its latest safe foothold (0: the TO's foothold, k:
+  // the k-th alternative), and where a retake of that leg starts: after the attempt whose
+  // foothold gave way (-1: no retake pending). The footholds before it failed their probe or gave
+  // way under a later load; probed again they would hold once more and fail the same way.
+  // Only for a foothold taken for the current stride target (safe_target_id_, stride_target_id_
+  // counts PRE_OPT's new targets): a foothold from the stride before is retaken at the new
+  // target's own footholds.
+  std::array<int, kNumLegs> safe_attempt_{};
+  std::array<int, kNumLegs> retake_attempt_{};
+  std::array<std::uint64_t, kNumLegs> safe_target_id_{};
+  std::uint64_t stride_target_id_ = 0;
   int resume_index_ = 0;    // order_index_ of the turn the stance collapse interrupted
   std::array<int, kNumLegs> retakes_in_stride_{};
   std::array<Vector3, kNumLegs> p_turn_start_{};  // feet when the turn began (stance collapse)

@@ -518,6 +518,89 @@ TEST_F(RetakeTest, ASecondStanceCollapseOfTheLegInTheStrideStopsTheWalk) {
   EXPECT_EQ(log_.Count(EventKind::kStanceCollapse), 2);
 }
 
+// A retake does not probe the foothold that gave way again: RL's new foothold drops under a
+// later leg's probe; RL goes back to its previous safe foothold, and its retake (the same stride
+// target, so the same reference foothold) starts at the first alternative, 7.5 cm ahead of the
+// foothold that gave way. Probed there again it would hold the probe once more and give way under
+// the same later load (the plank suite at da4d61c with one retake, seed 3, stopped so).
+TEST_F(RetakeTest, ARetakeStartsAtTheFirstAlternativeAheadOfTheFootholdThatGaveWay) {
+  rig_.Start();
+  ASSERT_TRUE(RunTurn(kRL));
+  const Vector3 gave_way = rig_.machine().safe_footholds()[kRL];
+  const std::array<int, 4> order = mpc::CrawlLegOrder(kRL);
+  ASSERT_TRUE(Run([&] { return rig_.machine().phase(order[1]) == LegPhase::kProbe; }, 20.0));
+  rig_.DisplaceFoot(kRL, Vector3(0.0, 0.0, -0.05));
+  ASSERT_TRUE(Run([&] { return log_.Count(EventKind::kStanceCollapse) == 1; }, 1.0));
+  const std::size_t reports_before = log_.reports().size();
+  ASSERT_TRUE(Run([&] { return rig_.machine().stance_retakes() == 1; }, 40.0));
+  ASSERT_TRUE(RunTurn(kRL, 40.0));
+  ASSERT_GT(log_.reports().size(), reports_before);
+  for (std::size_t i = reports_before; i < log_.reports().size(); ++i) {
+    const ProbeReport& r = log_.reports()[i];
+    if (r.leg != kRL) continue;
+    EXPECT_EQ(r.attempt, 1) << "report " << i;
+    EXPECT_GT((r.p_target_WF - gave_way).head<2>().norm(), 0.04) << "report " << i;
+  }
+  const Vector3 d = rig_.machine().safe_footholds()[kRL] - gave_way;
+  EXPECT_NEAR(d.x(), 0.075, kContactTolerance);
+  EXPECT_NEAR(d.y(), 0.0, kContactTolerance);
+  EXPECT_GE(rig_.machine().alternatives_used(), 1u);
+  EXPECT_TRUE(rig_.machine().walking());
+  EXPECT_EQ(rig_.machine().status().stop_reason, StopReason::kNone);
+}
+
+// Where the foothold that gave way was itself an alternative (its turn's first foothold failed
+// the probe), the retake starts at the next alternative: neither of the two is probed again.
+TEST_F(RetakeTest, ARetakeSkipsEveryFootholdOfTheTurnThatFailed) {
+  const double x_collapse = 0.5 - 0.24 + 0.10;  // RL's first foothold gives way under the probe
+  rig_.collapsible = [x_collapse](double x, double) { return std::abs(x - x_collapse) < 0.03; };
+  rig_.Start();
+  ASSERT_TRUE(RunTurn(kRL));
+  ASSERT_EQ(log_.reports().back().attempt, 1);
+  const Vector3 gave_way = rig_.machine().safe_footholds()[kRL];
+  const std::array<int, 4> order = mpc::CrawlLegOrder(kRL);
+  ASSERT_TRUE(Run([&] { return rig_.machine().phase(order[1]) == LegPhase::kProbe; }, 20.0));
+  rig_.DisplaceFoot(kRL, Vector3(0.0, 0.0, -0.05));
+  ASSERT_TRUE(Run([&] { return rig_.machine().stance_retakes() == 1; }, 40.0));
+  const std::size_t reports_before = log_.reports().size();
+  ASSERT_TRUE(RunTurn(kRL, 40.0));
+  ASSERT_GT(log_.reports().size(), reports_before);
+  for (std::size_t i = reports_before; i < log_.reports().size(); ++i) {
+    if (log_.reports()[i].leg == kRL) EXPECT_EQ(log_.reports()[i].attempt, 2) << "report " << i;
+  }
+  EXPECT_NEAR((rig_.machine().safe_footholds()[kRL] - gave_way).x(), 0.075, kContactTolerance);
+  EXPECT_TRUE(rig_.machine().walking());
+}
+
+// With no alternative after the one that gave way, the retake has nothing to probe: the walk
+// stops with the foot on its previous safe foothold, saying so.
+class NoAlternativeRetakeTest : public ProbingMachineTest {
+ protected:
+  NoAlternativeRetakeTest() : ProbingMachineTest(Settings()) {}
+  static ProbingSettings Settings() {
+    ProbingSettings s = testing::RigSettings();
+    s.probing.stance_collapse_retakes = 1;
+    s.probing.alternative_footholds = 0;
+    return s;
+  }
+};
+
+TEST_F(NoAlternativeRetakeTest, ARetakeWithNoAlternativeLeftStopsTheWalk) {
+  const Vector3 rl_before = rig_.feet()[kRL];
+  rig_.Start();
+  ASSERT_TRUE(RunTurn(kRL));
+  const std::array<int, 4> order = mpc::CrawlLegOrder(kRL);
+  ASSERT_TRUE(Run([&] { return rig_.machine().phase(order[1]) == LegPhase::kProbe; }, 20.0));
+  rig_.DisplaceFoot(kRL, Vector3(0.0, 0.0, -0.05));
+  const std::size_t reports_before = log_.reports().size();
+  ASSERT_TRUE(Run([&] { return !rig_.machine().walking(); }, 40.0));
+  EXPECT_EQ(rig_.machine().status().stop_reason, StopReason::kAlternativesExhausted);
+  EXPECT_LT((rig_.feet()[kRL] - rl_before).norm(), kContactTolerance);
+  for (std::size_t i = reports_before; i < log_.reports().size(); ++i) {
+    EXPECT_NE(log_.reports()[i].leg, kRL) << "report " << i;
+  }
+}
+
 TEST_F(ProbingMachineTest, AlternativesLieAheadInTheWalkDirection) {
   rig_.ground = [](double, double y) { return y < -0.17 && y > -0.30 ? kNoGround : 0.0; };
   rig_.collapsible = [](double, double) { return false; };
