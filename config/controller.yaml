@@ -158,7 +158,9 @@ probing:
                                 # the paper's RETURN_SAFE ends the walk (II-D). 0 is what the
                                 # plank evaluation in the README measured; with 1 (at da4d61c,
                                 # the five seeds that stopped there) two crossed, two stopped
-                                # a little later and one fell.
+                                # a little later and one fell; with 1 at 247c702 (a retake
+                                # starts after the attempt that gave way) one crossed, three
+                                # stopped and one fell.
 
 estimation:
   contact_force_threshold_n: 30.0  # normal force that counts as contact, N, (0, 1000]. Paper
