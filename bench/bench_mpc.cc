@@ -222,6 +222,21 @@ void BM_StrideTo(benchmark::State& state) {
 BENCHMARK(BM_StrideTo)->Arg(100)->Arg(50)->Unit(benchmark::kMillisecond)->MinTime(4.0);
 BENCHMARK(BM_StrideTo)->Arg(15)->Unit(benchmark::kMillisecond)->Iterations(4);
 
+// The same (dt 0.1 s) with the exact Hessian's gradient differences taking each cost's full
+// quadratic approximation, as before CostTerm::AddGradient (ToSettings::gradient_only_costs
+// false; the same solution to the bit: tests/mpc/to_stride_test.cc).
+void BM_StrideToFullCostApproximations(benchmark::State& state) {
+  OptimalControlProblem problem =
+      MakeLocomotionProblem(testing::AliengoCentroidal(), testing::TestMpcConfig());
+  const StateVector x_start = testing::NominalStandingState();
+  problem.plan = MakeStridePlan(x_start);
+  ToSettings settings;
+  settings.dt_s = 0.1;
+  settings.gradient_only_costs = false;
+  RunIpoptSolves(state, problem, x_start, settings);
+}
+BENCHMARK(BM_StrideToFullCostApproximations)->Unit(benchmark::kMillisecond)->MinTime(4.0);
+
 }  // namespace
 }  // namespace surefoot::mpc
 

@@ -84,6 +84,14 @@ class CostTerm {
   /// kinematics with derivatives.
   virtual void AddQuadraticApproximation(const NodeContext& node, double scale,
                                          CostApproximation* approx) const = 0;
+  /// Adds `scale` times the value and the gradient only (value, dfdx, dfdu of *approx; the
+  /// Hessian blocks may be left as they are): for callers that need no Hessian, such as the
+  /// stride TO's Hessian by differences of gradients. Terms that override it compute the value
+  /// and gradient with the same operations as their AddQuadraticApproximation, so the two agree
+  /// to the bit. The default is AddQuadraticApproximation.
+  virtual void AddGradient(const NodeContext& node, double scale, CostApproximation* approx) const {
+    AddQuadraticApproximation(node, scale, approx);
+  }
 
  private:
   std::string name_;

@@ -76,15 +76,22 @@ double FootPositionTrackingCost::CalcValue(const NodeContext& node) const {
   return v;
 }
 
+void FootPositionTrackingCost::AddGradient(const NodeContext& node, double scale,
+                                           CostApproximation* approx) const {
+  const double w = scale * w_;
+  for (std::size_t l = 0; l < kNumFeet; ++l) {
+    const Vector3 r = node.kin.p_WF[l] - node.params.p_WF_ref[l];
+    approx->value += 0.5 * w * r.squaredNorm();
+    approx->dfdx.noalias() += w * node.kin.dp_WF_dx[l].transpose() * r;
+  }
+}
+
 void FootPositionTrackingCost::AddQuadraticApproximation(const NodeContext& node, double scale,
                                                          CostApproximation* approx) const {
+  AddGradient(node, scale, approx);
   const double w = scale * w_;
   for (int leg = 0; leg < kNumFeet; ++leg) {
-    const auto l = static_cast<std::size_t>(leg);
-    const Vector3 r = node.kin.p_WF[l] - node.params.p_WF_ref[l];
-    const Matrix3x24& J = node.kin.dp_WF_dx[l];
-    approx->value += 0.5 * w * r.squaredNorm();
-    approx->dfdx.noalias() += w * J.transpose() * r;
+    const Matrix3x24& J = node.kin.dp_WF_dx[static_cast<std::size_t>(leg)];
     // J is zero outside the base pose (6..11) and the leg's joints: update those blocks only.
     const int j = idx::LegJoints(leg);
     const Eigen::Matrix<double, 3, 6> Jb = J.middleCols<6>(idx::kBasePosition);
@@ -107,19 +114,30 @@ double FootVelocityTrackingCost::CalcValue(const NodeContext& node) const {
   return v;
 }
 
-void FootVelocityTrackingCost::AddQuadraticApproximation(const NodeContext& node, double scale,
-                                                         CostApproximation* approx) const {
+void FootVelocityTrackingCost::AddGradient(const NodeContext& node, double scale,
+                                           CostApproximation* approx) const {
   const double w = scale * w_;
   for (int leg = 0; leg < kNumFeet; ++leg) {
     const auto l = static_cast<std::size_t>(leg);
     const Vector3 r = node.kin.v_WF[l] - node.params.v_WF_ref[l];
-    const Matrix3x24& Jx = node.kin.dv_WF_dx[l];
-    const Matrix3 Ju = node.kin.dv_WF_du[l].middleCols<3>(idx::LegJointVelocities(leg));
     const int ju = idx::LegJointVelocities(leg);
-    const int jq = idx::LegJoints(leg);
+    const Matrix3 Ju = node.kin.dv_WF_du[l].middleCols<3>(ju);
     approx->value += 0.5 * w * r.squaredNorm();
-    approx->dfdx.noalias() += w * Jx.transpose() * r;
+    approx->dfdx.noalias() += w * node.kin.dv_WF_dx[l].transpose() * r;
     approx->dfdu.segment<3>(ju).noalias() += w * Ju.transpose() * r;
+  }
+}
+
+void FootVelocityTrackingCost::AddQuadraticApproximation(const NodeContext& node, double scale,
+                                                         CostApproximation* approx) const {
+  AddGradient(node, scale, approx);
+  const double w = scale * w_;
+  for (int leg = 0; leg < kNumFeet; ++leg) {
+    const auto l = static_cast<std::size_t>(leg);
+    const Matrix3x24& Jx = node.kin.dv_WF_dx[l];
+    const int ju = idx::LegJointVelocities(leg);
+    const Matrix3 Ju = node.kin.dv_WF_du[l].middleCols<3>(ju);
+    const int jq = idx::LegJoints(leg);
     // Jx is zero but in the momentum (0..5), the base orientation (9..11) and the leg's joints
     // (CentroidalModel::CalcKinematics): the Gauss-Newton blocks of those columns only.
     Eigen::Matrix<double, 3, 12> Jc;

@@ -48,6 +48,8 @@ class FootPositionTrackingCost final : public CostTerm {
   double CalcValue(const NodeContext& node) const override;
   void AddQuadraticApproximation(const NodeContext& node, double scale,
                                  CostApproximation* approx) const override;
+  void AddGradient(const NodeContext& node, double scale,
+                   CostApproximation* approx) const override;
 
  private:
   double w_;
@@ -60,6 +62,8 @@ class FootVelocityTrackingCost final : public CostTerm {
   double CalcValue(const NodeContext& node) const override;
   void AddQuadraticApproximation(const NodeContext& node, double scale,
                                  CostApproximation* approx) const override;
+  void AddGradient(const NodeContext& node, double scale,
+                   CostApproximation* approx) const override;
 
  private:
   double w_;

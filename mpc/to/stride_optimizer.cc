@@ -220,7 +220,9 @@ StrideOptimizer::StrideOptimizer(const OptimalControlProblem& problem, const ToS
       num_intervals_(CountIntervals(settings)),
       h_(settings.horizon_s / num_intervals_),
       transcription_(problem, settings.inequalities, ToTranscriptionHessian(settings.hessian)),
-      impl_(std::make_unique<Impl>(&transcription_, settings)) {}
+      impl_(std::make_unique<Impl>(&transcription_, settings)) {
+  transcription_.set_gradient_only_costs(settings.gradient_only_costs);
+}
 
 StrideOptimizer::~StrideOptimizer() = default;
 

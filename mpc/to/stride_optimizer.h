@@ -52,6 +52,11 @@ struct ToSettings {
   double dt_s = 0.1;           ///< TO time step (see the file comment); N = ceil(horizon / dt)
                                ///< intervals of horizon / N
   ToHessian hessian = ToHessian::kExact;
+  /// With the exact Hessian: each gradient difference takes only the costs' values and
+  /// gradients (CostTerm::AddGradient; the same numbers to the bit). false: their full quadratic
+  /// approximations, Gauss-Newton Hessians computed and dropped, as before; kept so that bench_mpc
+  /// and the tests can compare the two in one run.
+  bool gradient_only_costs = true;
   InequalityTreatment inequalities;
   int max_iterations = 100;    ///< Ipopt's max_iter (flat stride: 4; with active regions: ~20)
   double tolerance = 1e-6;     ///< Ipopt's tol (scaled KKT error)

@@ -578,7 +578,12 @@ StrideTranscription::NodeGradient StrideTranscription::CalcNodeLagrangianGradien
   if (scale != 0.0) {
     cost_approx_.SetZero();
     for (int c : node.costs) {
-      cost_list[static_cast<std::size_t>(c)]->AddQuadraticApproximation(ctx, scale, &cost_approx_);
+      const CostTerm& cost = *cost_list[static_cast<std::size_t>(c)];
+      if (gradient_only_costs_) {
+        cost.AddGradient(ctx, scale, &cost_approx_);
+      } else {
+        cost.AddQuadraticApproximation(ctx, scale, &cost_approx_);
+      }
     }
     for (int s : node.soft_terms) {
       const TermUse& use = term_uses_[static_cast<std::size_t>(s)];

@@ -66,6 +66,10 @@ class StrideTranscription {
   void Setup(double t0, const StateVector& x0, int num_intervals, double h);
 
   TranscriptionHessian hessian() const { return hessian_; }
+  /// Whether the exact Hessian's gradient differences evaluate the costs by CostTerm::AddGradient
+  /// (default) or by their full quadratic approximations (the same gradients, slower).
+  void set_gradient_only_costs(bool on) { gradient_only_costs_ = on; }
+  bool gradient_only_costs() const { return gradient_only_costs_; }
   int num_intervals() const { return num_intervals_; }
   double interval() const { return h_; }
   double time(int k) const { return t0_ + k * h_; }
@@ -166,6 +170,7 @@ class StrideTranscription {
   const OptimalControlProblem& problem_;
   InequalityTreatment treatment_;
   TranscriptionHessian hessian_;
+  bool gradient_only_costs_ = true;
   std::vector<TermUse> term_uses_;
   std::vector<NodeKind> kinds_;
   std::mt19937 rng_;

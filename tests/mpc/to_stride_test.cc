@@ -161,6 +161,31 @@ TEST(ToMirrorTest, MirroredProbingLegsGiveMirroredEnvelopes) {
   EXPECT_GT(right.f_max_W().y() - right.f_min_W().y(), 1.0);
 }
 
+// The exact Hessian's gradient differences with the costs' values and gradients only
+// (CostTerm::AddGradient) and with their full quadratic approximations, as before: the same
+// solution to the bit, iteration for iteration (bench_mpc's BM_StrideTo compares their speed).
+TEST_F(ToStrideTest, GradientOnlyCostsGiveTheSameSolutionToTheBit) {
+  const Plan plan = MakeStridePlan(kFR);
+  problem_.plan = plan;
+  ToSettings full_settings = TestSettings();
+  full_settings.gradient_only_costs = false;
+  StrideOptimizer full(problem_, full_settings);
+  ASSERT_TRUE(IsUsable(full.Solve(0.0, x0_))) << full.info().message;
+  ASSERT_TRUE(IsUsable(optimizer_.Solve(0.0, x0_))) << optimizer_.info().message;
+  EXPECT_TRUE(optimizer_.transcription().gradient_only_costs());
+  EXPECT_FALSE(full.transcription().gradient_only_costs());
+  EXPECT_EQ(optimizer_.info().iterations, full.info().iterations);
+  const StrideTrajectory& a = optimizer_.trajectory();
+  const StrideTrajectory& b = full.trajectory();
+  ASSERT_EQ(a.num_intervals(), b.num_intervals());
+  for (int k = 0; k < a.num_intervals(); ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    EXPECT_EQ(a.states[i], b.states[i]) << "node " << k;
+    EXPECT_EQ(a.inputs[i], b.inputs[i]) << "node " << k;
+  }
+  EXPECT_EQ(a.states.back(), b.states.back());
+}
+
 TEST_F(ToStrideTest, EveryForceIsInsideItsFrictionCone) {
   const Plan plan = MakeStridePlan(kFR);
   ASSERT_TRUE(IsUsable(Solve(plan))) << optimizer_.info().message;
