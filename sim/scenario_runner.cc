@@ -14,6 +14,7 @@
 #include "model/algorithms.h"
 #include "model/support_polygon.h"
 #include "sim/elevation_map.h"
+#include "sim/eval/json.h"
 #include "sim/eval/terrain_json.h"
 #include "sim/scenario.h"
 #include "sim/sim_config.h"
@@ -45,42 +46,8 @@ double ParsePositive(const std::string& flag, const std::string& text) {
   return value;
 }
 
-std::string JsonString(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buffer[8];
-          std::snprintf(buffer, sizeof(buffer), "\\u%04x", c);
-          out += buffer;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
-
-std::string JsonNumber(double value) {
-  if (!std::isfinite(value)) return "null";
-  char buffer[32];
-  const auto result =
-      std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, 9);
-  return std::string(buffer, result.ptr);
-}
+// metrics.json's numbers: 9 significant digits, null where not finite.
+std::string MetricNumber(double value) { return JsonNumber(value, 9); }
 
 double TiltOf(const model::Matrix3& R_WB) { return std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0)); }
 
@@ -354,25 +321,25 @@ void WriteMetricsJson(const RunMetrics& m, const std::filesystem::path& path) {
   json << "  \"controller\": " << JsonString(m.controller) << ",\n";
   json << "  \"variant\": " << (m.variant.empty() ? "null" : JsonString(m.variant)) << ",\n";
   json << "  \"outcome\": " << JsonString(ToString(m.outcome)) << ",\n";
-  json << "  \"time_s\": " << JsonNumber(m.time_s) << ",\n";
-  json << "  \"duration_s\": " << JsonNumber(m.duration_s) << ",\n";
-  json << "  \"wall_time_s\": " << JsonNumber(m.wall_time_s) << ",\n";
+  json << "  \"time_s\": " << MetricNumber(m.time_s) << ",\n";
+  json << "  \"duration_s\": " << MetricNumber(m.duration_s) << ",\n";
+  json << "  \"wall_time_s\": " << MetricNumber(m.wall_time_s) << ",\n";
   json << "  \"real_time_factor\": "
-       << JsonNumber(m.wall_time_s > 0.0 ? m.time_s / m.wall_time_s : 0.0) << ",\n";
-  json << "  \"start_x_m\": " << JsonNumber(m.start_x_m) << ",\n";
-  json << "  \"start_y_m\": " << JsonNumber(m.start_y_m) << ",\n";
-  json << "  \"final_x_m\": " << JsonNumber(m.final_x_m) << ",\n";
-  json << "  \"distance_m\": " << JsonNumber(m.distance_m) << ",\n";
-  json << "  \"course_length_m\": " << JsonNumber(m.course_length_m) << ",\n";
+       << MetricNumber(m.wall_time_s > 0.0 ? m.time_s / m.wall_time_s : 0.0) << ",\n";
+  json << "  \"start_x_m\": " << MetricNumber(m.start_x_m) << ",\n";
+  json << "  \"start_y_m\": " << MetricNumber(m.start_y_m) << ",\n";
+  json << "  \"final_x_m\": " << MetricNumber(m.final_x_m) << ",\n";
+  json << "  \"distance_m\": " << MetricNumber(m.distance_m) << ",\n";
+  json << "  \"course_length_m\": " << MetricNumber(m.course_length_m) << ",\n";
   json << "  \"falls\": " << m.falls << ",\n";
-  json << "  \"fall_time_s\": " << (m.falls > 0 ? JsonNumber(m.fall_time_s) : "null") << ",\n";
-  json << "  \"walk_ended_s\": " << (m.walk_ended_s >= 0.0 ? JsonNumber(m.walk_ended_s) : "null")
+  json << "  \"fall_time_s\": " << (m.falls > 0 ? MetricNumber(m.fall_time_s) : "null") << ",\n";
+  json << "  \"walk_ended_s\": " << (m.walk_ended_s >= 0.0 ? MetricNumber(m.walk_ended_s) : "null")
        << ",\n";
   json << "  \"fall_reason\": " << (m.falls > 0 ? JsonString(m.fall_reason) : "null") << ",\n";
   json << "  \"fall_events\": [";
   for (std::size_t i = 0; i < m.fall_events.size(); ++i) {
     const FallEvent& e = m.fall_events[i];
-    json << (i ? ", " : "") << "{\"time_s\": " << JsonNumber(e.time_s)
+    json << (i ? ", " : "") << "{\"time_s\": " << MetricNumber(e.time_s)
          << ", \"cause\": " << JsonString(e.cause) << ", \"detail\": " << JsonString(e.detail)
          << "}";
   }
@@ -383,8 +350,8 @@ void WriteMetricsJson(const RunMetrics& m, const std::filesystem::path& path) {
     const TrapEpisode& t = m.trapped_legs[i];
     json << (i ? ",\n    " : "\n    ") << "{\"leg\": " << JsonString(std::string(model::LegName(t.leg)))
          << ", \"plank\": " << t.plank << ", \"part\": " << JsonString(std::string(ToString(t.part)))
-         << ", \"start_s\": " << JsonNumber(t.start_s) << ", \"end_s\": " << JsonNumber(t.end_s)
-         << ", \"max_force_n\": " << JsonNumber(t.max_force_n) << "}";
+         << ", \"start_s\": " << MetricNumber(t.start_s) << ", \"end_s\": " << MetricNumber(t.end_s)
+         << ", \"max_force_n\": " << MetricNumber(t.max_force_n) << "}";
   }
   json << (m.trapped_legs.empty() ? "],\n" : "\n  ],\n");
   json << "  \"leg_part_contacts\": [";
@@ -396,28 +363,28 @@ void WriteMetricsJson(const RunMetrics& m, const std::filesystem::path& path) {
       json << (first_part ? "\n    " : ",\n    ") << "{\"leg\": "
            << JsonString(std::string(model::LegName(leg)))
            << ", \"part\": " << JsonString(std::string(ToString(part)))
-           << ", \"first_s\": " << (r.first_s >= 0.0 ? JsonNumber(r.first_s) : "null")
-           << ", \"contact_s\": " << JsonNumber(r.contact_s) << ", \"episodes\": " << r.episodes
-           << ", \"max_force_n\": " << JsonNumber(r.max_force_n) << "}";
+           << ", \"first_s\": " << (r.first_s >= 0.0 ? MetricNumber(r.first_s) : "null")
+           << ", \"contact_s\": " << MetricNumber(r.contact_s) << ", \"episodes\": " << r.episodes
+           << ", \"max_force_n\": " << MetricNumber(r.max_force_n) << "}";
       first_part = false;
     }
   }
   json << "\n  ],\n";
-  json << "  \"min_base_height_m\": " << JsonNumber(m.min_base_height_m) << ",\n";
-  json << "  \"max_tilt_deg\": " << JsonNumber(m.max_tilt_deg) << ",\n";
+  json << "  \"min_base_height_m\": " << MetricNumber(m.min_base_height_m) << ",\n";
+  json << "  \"max_tilt_deg\": " << MetricNumber(m.max_tilt_deg) << ",\n";
   json << "  \"feet_trapped\": " << m.trapped_feet.size() << ",\n";
   json << "  \"trapped_feet\": [";
   for (std::size_t i = 0; i < m.trapped_feet.size(); ++i) {
     json << (i ? ", " : "")
          << "{\"leg\": " << JsonString(std::string(model::LegName(m.trapped_feet[i].leg)))
-         << ", \"time_s\": " << JsonNumber(m.trapped_feet[i].time_s) << "}";
+         << ", \"time_s\": " << MetricNumber(m.trapped_feet[i].time_s) << "}";
   }
   json << "],\n";
   json << "  \"tilted_planks\": " << m.tilted_planks.size() << ",\n";
   json << "  \"tilted_plank_list\": [";
   for (std::size_t i = 0; i < m.tilted_planks.size(); ++i) {
     json << (i ? ", " : "") << "{\"index\": " << m.tilted_planks[i].first
-         << ", \"max_tilt_deg\": " << JsonNumber(m.tilted_planks[i].second) << "}";
+         << ", \"max_tilt_deg\": " << MetricNumber(m.tilted_planks[i].second) << "}";
   }
   json << "],\n";
   json << "  \"missing_planks\": [";
@@ -430,7 +397,7 @@ void WriteMetricsJson(const RunMetrics& m, const std::filesystem::path& path) {
     json << (i ? ", " : "") << m.broken_blocks[i];
   json << "],\n";
   json << "  \"moved_rocks\": " << m.moved_rocks << ",\n";
-  json << "  \"max_rock_displacement_m\": " << JsonNumber(m.max_rock_displacement_m) << ",\n";
+  json << "  \"max_rock_displacement_m\": " << MetricNumber(m.max_rock_displacement_m) << ",\n";
   json << "  \"telemetry_rows\": " << m.telemetry_rows << ",\n";
   json << "  \"max_contacts\": " << m.max_contacts << ",\n";
   json << "  \"max_self_contacts\": " << m.max_self_contacts << ",\n";
@@ -438,22 +405,22 @@ void WriteMetricsJson(const RunMetrics& m, const std::filesystem::path& path) {
   if (!m.controller_json.empty()) json << "  " << m.controller_json << ",\n";
   const BalanceMetrics& b = m.balance;
   json << "  \"balance\": {\n";
-  json << "    \"start_s\": " << (b.start_s >= 0.0 ? JsonNumber(b.start_s) : "null") << ",\n";
-  json << "    \"balancing_s\": " << JsonNumber(b.balancing_s) << ",\n";
-  json << "    \"standing_s\": " << JsonNumber(b.standing_s) << ",\n";
-  json << "    \"stand_height_m\": " << JsonNumber(b.stand_height_m) << ",\n";
-  json << "    \"stand_height_rms_error_m\": " << JsonNumber(b.stand_height_rms_error_m) << ",\n";
-  json << "    \"stand_height_max_error_m\": " << JsonNumber(b.stand_height_max_error_m) << ",\n";
+  json << "    \"start_s\": " << (b.start_s >= 0.0 ? MetricNumber(b.start_s) : "null") << ",\n";
+  json << "    \"balancing_s\": " << MetricNumber(b.balancing_s) << ",\n";
+  json << "    \"standing_s\": " << MetricNumber(b.standing_s) << ",\n";
+  json << "    \"stand_height_m\": " << MetricNumber(b.stand_height_m) << ",\n";
+  json << "    \"stand_height_rms_error_m\": " << MetricNumber(b.stand_height_rms_error_m) << ",\n";
+  json << "    \"stand_height_max_error_m\": " << MetricNumber(b.stand_height_max_error_m) << ",\n";
   json << "    \"foot_lifts_requested\": " << b.foot_lifts_requested << ",\n";
   json << "    \"foot_lifts\": [";
   for (std::size_t i = 0; i < b.foot_lifts.size(); ++i) {
     const FootLiftRecord& r = b.foot_lifts[i];
     json << (i ? ",\n      " : "\n      ") << "{\"leg\": "
          << JsonString(std::string(model::LegName(r.leg))) << ", \"start_s\": "
-         << JsonNumber(r.start_s) << ", \"up_s\": " << JsonNumber(r.up_s)
-         << ", \"held_s\": " << JsonNumber(r.held_s)
-         << ", \"min_com_margin_m\": " << JsonNumber(r.min_com_margin_m)
-         << ", \"max_clearance_m\": " << JsonNumber(r.max_clearance_m)
+         << MetricNumber(r.start_s) << ", \"up_s\": " << MetricNumber(r.up_s)
+         << ", \"held_s\": " << MetricNumber(r.held_s)
+         << ", \"min_com_margin_m\": " << MetricNumber(r.min_com_margin_m)
+         << ", \"max_clearance_m\": " << MetricNumber(r.max_clearance_m)
          << ", \"completed\": " << (r.completed ? "true" : "false") << "}";
   }
   json << (b.foot_lifts.empty() ? "]\n" : "\n    ]\n");
