@@ -209,32 +209,28 @@ void BM_IpoptMpcProblem(benchmark::State& state) {
 }
 BENCHMARK(BM_IpoptMpcProblem)->Unit(benchmark::kMillisecond)->MinTime(4.0);
 
-// The full-stride TO with the TO time step state.range(0) in ms.
-void BM_StrideTo(benchmark::State& state) {
+// The full-stride TO with time step dt_s; gradient_only_costs false: the exact Hessian's gradient
+// differences take each cost's full quadratic approximation, as before CostTerm::AddGradient
+// (the same solution to the bit: tests/mpc/to_stride_test.cc).
+void RunStrideTo(benchmark::State& state, double dt_s, bool gradient_only_costs) {
   OptimalControlProblem problem =
       MakeLocomotionProblem(testing::AliengoCentroidal(), testing::TestMpcConfig());
   const StateVector x_start = testing::NominalStandingState();
   problem.plan = MakeStridePlan(x_start);
   ToSettings settings;
-  settings.dt_s = 1e-3 * static_cast<double>(state.range(0));
+  settings.dt_s = dt_s;
+  settings.gradient_only_costs = gradient_only_costs;
   RunIpoptSolves(state, problem, x_start, settings);
+}
+
+// The TO time step state.range(0) in ms.
+void BM_StrideTo(benchmark::State& state) {
+  RunStrideTo(state, 1e-3 * static_cast<double>(state.range(0)), true);
 }
 BENCHMARK(BM_StrideTo)->Arg(100)->Arg(50)->Unit(benchmark::kMillisecond)->MinTime(4.0);
 BENCHMARK(BM_StrideTo)->Arg(15)->Unit(benchmark::kMillisecond)->Iterations(4);
 
-// The same (dt 0.1 s) with the exact Hessian's gradient differences taking each cost's full
-// quadratic approximation, as before CostTerm::AddGradient (ToSettings::gradient_only_costs
-// false; the same solution to the bit: tests/mpc/to_stride_test.cc).
-void BM_StrideToFullCostApproximations(benchmark::State& state) {
-  OptimalControlProblem problem =
-      MakeLocomotionProblem(testing::AliengoCentroidal(), testing::TestMpcConfig());
-  const StateVector x_start = testing::NominalStandingState();
-  problem.plan = MakeStridePlan(x_start);
-  ToSettings settings;
-  settings.dt_s = 0.1;
-  settings.gradient_only_costs = false;
-  RunIpoptSolves(state, problem, x_start, settings);
-}
+void BM_StrideToFullCostApproximations(benchmark::State& state) { RunStrideTo(state, 0.1, false); }
 BENCHMARK(BM_StrideToFullCostApproximations)->Unit(benchmark::kMillisecond)->MinTime(4.0);
 
 }  // namespace

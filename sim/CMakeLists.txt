@@ -26,6 +26,7 @@ set(SUREFOOT_SIM_WORLD_SOURCES
     simulation.cc
     paced_sim_hardware.cc
     scenario_runner.cc
+    cli_args.cc
     run_judge.cc)
 set(SUREFOOT_SIM_WORLD_DEPS surefoot::model surefoot::hal surefoot::config PkgConfig::ODE Eigen3::Eigen)
 # ---- end simworld ----

@@ -1,7 +1,6 @@
 #include "sim/scenario_runner.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -13,6 +12,7 @@
 #include "config/yaml_reader.h"
 #include "model/algorithms.h"
 #include "model/support_polygon.h"
+#include "sim/cli_args.h"
 #include "sim/elevation_map.h"
 #include "sim/eval/json.h"
 #include "sim/eval/terrain_json.h"
@@ -28,23 +28,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr double kRockMovedThreshold = 0.02;  // m: a rock displaced more than this has moved
-
-std::string NeedValue(const std::vector<std::string>& args, std::size_t* i, const std::string& flag,
-                      const std::optional<std::string>& inline_value) {
-  if (inline_value) return *inline_value;
-  if (*i + 1 >= args.size()) throw UsageError(flag + " needs a value");
-  return args[++*i];
-}
-
-double ParsePositive(const std::string& flag, const std::string& text) {
-  double value = 0.0;
-  const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (result.ec != std::errc() || result.ptr != text.data() + text.size() ||
-      !std::isfinite(value) || value <= 0.0) {
-    throw UsageError(flag + " " + text + ": not a positive number");
-  }
-  return value;
-}
 
 // metrics.json's numbers: 9 significant digits, null where not finite.
 std::string MetricNumber(double value) { return JsonNumber(value, 9); }
@@ -205,36 +188,24 @@ RunOptions ParseRunArguments(const std::vector<std::string>& args) {
   RunOptions options;
   bool have_scenario = false;
   bool have_variant = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string flag = args[i];
-    std::optional<std::string> inline_value;
-    if (flag.rfind("--", 0) == 0) {
-      const std::size_t equals = flag.find('=');
-      if (equals != std::string::npos) {
-        inline_value = flag.substr(equals + 1);
-        flag = flag.substr(0, equals);
-      }
-    }
+  ArgReader reader(args);
+  while (reader.Next()) {
+    const std::string& flag = reader.flag();
+    const bool inline_value = reader.has_inline_value();
     if (flag == "--seed") {
-      const std::string text = NeedValue(args, &i, flag, inline_value);
-      std::uint64_t seed = 0;
-      const auto result = std::from_chars(text.data(), text.data() + text.size(), seed);
-      if (result.ec != std::errc() || result.ptr != text.data() + text.size() || text.empty()) {
-        throw UsageError("--seed " + text + ": not a non-negative integer");
-      }
-      options.seed = seed;
+      options.seed = ParseSeed(flag, reader.Value());
     } else if (flag == "--out") {
-      options.out_dir = NeedValue(args, &i, flag, inline_value);
+      options.out_dir = reader.Value();
       if (options.out_dir.empty()) throw UsageError("--out needs a folder");
     } else if (flag == "--duration") {
-      options.duration_s = ParsePositive(flag, NeedValue(args, &i, flag, inline_value));
+      options.duration_s = ParsePositive(flag, reader.Value());
     } else if (flag == "--controller") {
-      options.controller = NeedValue(args, &i, flag, inline_value);
+      options.controller = reader.Value();
       if (options.controller != "daemon" && options.controller != "wbc") {
         throw UsageError("--controller " + options.controller + ": unknown (allowed: daemon, wbc)");
       }
     } else if (flag == "--variant") {
-      const std::string name = NeedValue(args, &i, flag, inline_value);
+      const std::string name = reader.Value();
       const std::optional<WalkVariant> variant = ParseWalkVariant(name);
       if (!variant) {
         throw UsageError("--variant " + name +
@@ -243,9 +214,9 @@ RunOptions ParseRunArguments(const std::vector<std::string>& args) {
       options.variant = *variant;
       have_variant = true;
     } else if (flag == "--config") {
-      options.config_dir = NeedValue(args, &i, flag, inline_value);
+      options.config_dir = reader.Value();
     } else if (flag == "--telemetry-hz") {
-      options.telemetry_rate_hz = ParsePositive(flag, NeedValue(args, &i, flag, inline_value));
+      options.telemetry_rate_hz = ParsePositive(flag, reader.Value());
     } else if (flag == "--truth-to-controller" && !inline_value) {
       options.truth_to_controller = true;
     } else if ((flag == "--map" || flag == "--blind") && !inline_value) {
@@ -259,7 +230,7 @@ RunOptions ParseRunArguments(const std::vector<std::string>& args) {
     } else if (flag == "--no-probe" && !inline_value) {
       options.no_probe = true;
     } else if (flag.rfind("-", 0) == 0 && flag.size() > 1) {
-      throw UsageError("unknown option " + args[i]);
+      throw UsageError("unknown option " + reader.arg());
     } else if (have_scenario) {
       throw UsageError("one scenario only, got a second: " + flag);
     } else {

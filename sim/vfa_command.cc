@@ -12,6 +12,7 @@
 #include "daemon/foothold_adapter.h"
 #include "daemon/map_source.h"
 #include "model/robot_model.h"
+#include "sim/cli_args.h"
 #include "sim/elevation_map.h"
 #include "sim/sim_map_feed.h"
 #include "sim/scenario.h"
@@ -63,23 +64,15 @@ void Number(std::ostream& out, double x) {
 VfaOptions ParseVfaArguments(const std::vector<std::string>& args) {
   VfaOptions options;
   bool have_scenario = false, have_at = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& flag = args[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw UsageError(flag + " needs a value");
-      return args[++i];
-    };
+  ArgReader reader(args);
+  while (reader.Next()) {
+    const std::string& flag = reader.flag();
+    const auto value = [&reader] { return reader.Value(); };
     if (flag == "--at") {
       options.at = ParsePair(flag, value());
       have_at = true;
     } else if (flag == "--seed") {
-      const std::string text = value();
-      std::uint64_t seed = 0;
-      const auto result = std::from_chars(text.data(), text.data() + text.size(), seed);
-      if (result.ec != std::errc() || result.ptr != text.data() + text.size() || text.empty()) {
-        throw UsageError("--seed " + text + ": not a non-negative integer");
-      }
-      options.seed = seed;
+      options.seed = ParseSeed(flag, value());
     } else if (flag == "--out") {
       options.out = value();
       if (options.out.empty()) throw UsageError("--out needs a file");

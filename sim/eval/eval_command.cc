@@ -19,6 +19,7 @@
 
 #include "config/config_loader.h"
 #include "config/yaml_reader.h"
+#include "sim/cli_args.h"
 #include "sim/eval/json.h"
 #include "sim/eval/summary.h"
 #include "sim/sim_config.h"
@@ -253,21 +254,11 @@ std::string EvalUsageText() {
 EvalOptions ParseEvalArguments(const std::vector<std::string>& args) {
   EvalOptions options;
   bool merging = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string flag = args[i];
-    std::optional<std::string> inline_value;
-    if (flag.rfind("--", 0) == 0) {
-      const std::size_t equals = flag.find('=');
-      if (equals != std::string::npos) {
-        inline_value = flag.substr(equals + 1);
-        flag = flag.substr(0, equals);
-      }
-    }
-    const auto value = [&]() -> std::string {
-      if (inline_value) return *inline_value;
-      if (i + 1 >= args.size()) throw UsageError(flag + " needs a value");
-      return args[++i];
-    };
+  ArgReader reader(args);
+  while (reader.Next()) {
+    const std::string& flag = reader.flag();
+    const bool inline_value = reader.has_inline_value();
+    const auto value = [&reader] { return reader.Value(); };
     if (flag == "--jobs") {
       options.jobs = ParseCount(flag, value(), 1, 1024);
     } else if (flag == "--seeds") {
@@ -288,7 +279,7 @@ EvalOptions ParseEvalArguments(const std::vector<std::string>& args) {
     } else if (flag == "--merge" && !inline_value) {
       merging = true;
     } else if (flag.rfind("-", 0) == 0 && flag.size() > 1) {
-      throw UsageError("unknown option " + args[i]);
+      throw UsageError("unknown option " + reader.arg());
     } else if (merging) {
       options.merge.emplace_back(flag);
     } else if (!options.suite.empty()) {

@@ -53,6 +53,10 @@ surefoot_add_gtest(sim_runner_test
   SOURCES runner_test.cc
   DEPS surefoot::sim_daemon
   LABELS sim)
+surefoot_add_gtest(sim_cli_args_test
+  SOURCES cli_args_test.cc
+  DEPS surefoot::sim
+  LABELS sim)
 # ---- end simworld ----
 
 # ---- the motor-bus emulator (branch hil2) ----
