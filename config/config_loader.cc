@@ -379,6 +379,7 @@ ControllerConfig LoadControllerConfig(const std::filesystem::path& file) {
   c.wbc.max_compensated_force_n = wbc.GetDouble("max_compensated_force_n", Positive(5000.0));
   c.wbc.max_compensated_torque_nm = wbc.GetDouble("max_compensated_torque_nm", Positive(1000.0));
   c.wbc.torque_limit_fraction = wbc.GetDouble("torque_limit_fraction", Positive(1.0));
+  c.wbc.stance_release_speed_mps = wbc.GetDouble("stance_release_speed_mps", Positive(10.0));
 
   const YamlMap balance = root.GetMap("balance");
   // The stand holds gait.nominal_height_m; the modes accept (0.1, 0.7) (the legs reach 0.5 m).

@@ -224,6 +224,17 @@ wbc:
                                    # Project.
   torque_limit_fraction: 1.0    # share of each joint's URDF effort limit the WBC may use, (0, 1].
                                 # Project.
+  stance_release_speed_mps: 1.0  # a stance foot moving faster than this (estimated, in W)
+                                # has lost its ground (a foam block crushed, a plank gave way
+                                # under a press): that cycle its leg gets the swing damping
+                                # towards zero foot velocity instead of its contact force, so
+                                # that a leg pushing into ground that is gone is braked, not
+                                # accelerated past its joint velocity limit (where the safety
+                                # supervisor latches damping: paper suite at 247c702, foam seed
+                                # 10, FR's calf from 1.7 to 17 rad/s in 8 ms). m/s, (0, 10].
+                                # Project: a standing foot moves under 0.05 m/s, a swing
+                                # touches down at gait.touchdown_velocity_mps; the crushed
+                                # block's foot passed 1 m/s in the first cycle after it gave way.
 
 balance:  # the WBC's three-leg stance (wbc/balance_modes.h): the CoM moves into the support
           # triangle of the other three feet, the leg unloads, the foot lifts and is held, then

@@ -143,6 +143,9 @@ struct WbcConfig {
   double max_compensated_force_n = 150.0;
   double max_compensated_torque_nm = 40.0;
   double torque_limit_fraction = 1.0;  ///< share of each joint's URDF effort used, (0, 1]
+  /// A stance foot moving faster than this (estimated, in W) has lost its ground: its leg gets
+  /// the swing damping towards zero foot velocity instead of its contact force, m/s, (0, 10].
+  double stance_release_speed_mps = 1.0;
 };
 
 /// The WBC's balance modes (wbc/balance_modes.h), section `balance`: the three-leg stance with

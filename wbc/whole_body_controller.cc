@@ -77,6 +77,9 @@ void Validate(const config::WbcConfig& config) {
         config.max_compensated_torque_nm > 0.0)) {
     Refuse("wbc.max_compensated_torque_nm", config.max_compensated_torque_nm, "> 0");
   }
+  if (!(config.stance_release_speed_mps > 0.0 && config.stance_release_speed_mps <= 10.0)) {
+    Refuse("wbc.stance_release_speed_mps", config.stance_release_speed_mps, "(0, 10]");
+  }
   if (!(config.torque_limit_fraction > 0.0 && config.torque_limit_fraction <= 1.0)) {
     Refuse("wbc.torque_limit_fraction", config.torque_limit_fraction, "(0, 1]");
   }
@@ -239,16 +242,22 @@ const WbcOutput& WholeBodyController::Update(const estimation::EstimatedState& s
   const model::Matrix3& R_WB = state.base.X_WB.linear();
   const model::Vector18& v = state.base.v;
   output_.saturated_joints = 0;
+  output_.released_stance_feet = 0;
   for (int leg = 0; leg < model::kNumLegs; ++leg) {
     const auto k = static_cast<std::size_t>(leg);
     const int first = model::kJointsPerLeg * leg;
     const auto J_leg = data_.J_WF[k].block<3, 3>(0, 6 + first);
     model::Vector3 tau_leg = h_.segment<3>(6 + first);
-    if (reference.stance[k]) {
+    const model::Vector3 v_WF = data_.J_WF[k] * v;
+    if (reference.stance[k] && v_WF.norm() > config_.stance_release_speed_mps) {
+      // A stance foot this fast has lost its ground; pushing on would accelerate the leg into
+      // the gap within a few cycles (past its joint velocity limit). It is braked instead.
+      ++output_.released_stance_feet;
+      tau_leg.noalias() -= J_leg.transpose() * ApplyBaseGains(R_WB, config_.kd_swing, v_WF);
+    } else if (reference.stance[k]) {
       // The ground pushes at the contact point, a foot radius below the foot centre.
       tau_leg.noalias() -= J_WC_[k].block<3, 3>(0, 6 + first).transpose() * output_.f_WF[k];
     } else {
-      const model::Vector3 v_WF = data_.J_WF[k] * v;
       const model::Vector3 f = ApplyBaseGains(R_WB, config_.kp_swing, reference.p_WF[k] - data_.p_WF[k]) +
                                ApplyBaseGains(R_WB, config_.kd_swing, reference.v_WF[k] - v_WF);
       tau_leg.noalias() += J_leg.transpose() * f;

@@ -21,6 +21,8 @@
 ///     contact point, a foot radius below the foot centre, estimation/contact_jacobians.h).
 ///     Swing legs: a Cartesian impedance on the foot position and velocity (gains per base
 ///     axis), tau_i = h_i + J_i^T (Kp e_p + Kd e_v), J_i the foot centre's.
+///     A stance foot moving faster than stance_release_speed_mps (its ground gave way) gets
+///     the swing damping towards zero foot velocity instead of its force.
 ///  4. Every torque clamped to the URDF effort limit.
 
 #include <array>
@@ -83,6 +85,9 @@ struct WbcOutput {
   QpStatus qp_status = QpStatus::kOk;
   int qp_iterations = 0;
   int saturated_joints = 0;  ///< joints whose torque was clamped
+  /// Stance feet released this cycle: moving faster than wbc.stance_release_speed_mps, braked
+  /// by the swing damping instead of pushing their contact force.
+  int released_stance_feet = 0;
   int stance_legs = 0;
 };
 

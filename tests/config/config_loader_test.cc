@@ -411,6 +411,7 @@ TEST_F(ConfigLoaderTest, ShippedControllerHoldsTheWbcFigures) {
   EXPECT_EQ(w.max_compensated_force_n, 150.0);
   EXPECT_EQ(w.max_compensated_torque_nm, 40.0);
   EXPECT_EQ(w.torque_limit_fraction, 1.0);
+  EXPECT_EQ(w.stance_release_speed_mps, 1.0);
   EXPECT_EQ(w.force_bias_weight, 0.001);
 }
 
@@ -461,6 +462,8 @@ TEST_F(ConfigLoaderTest, EachNewKeyRefusesAValueOutsideItsRange) {
        "wbc.max_compensated_torque_nm: out of range: got 0, allowed (0, 1000]"},
       {"torque_limit_fraction: 1.0", "torque_limit_fraction: 1.5",
        "wbc.torque_limit_fraction: out of range: got 1.5, allowed (0, 1]"},
+      {"stance_release_speed_mps: 1.0", "stance_release_speed_mps: 0",
+       "wbc.stance_release_speed_mps: out of range: got 0, allowed (0, 10]"},
       {"force_bias_weight: 0.001", "force_bias_weight: 0",
        "wbc.force_bias_weight: out of range: got 0, allowed (0, 1e+06]"},
       {"com_margin_m: 0.05", "com_margin_m: -0.01",

@@ -110,6 +110,50 @@ TEST(WholeBodyControllerTest, SwingLegPullsTheFootTowardsItsTarget) {
   EXPECT_LT((f - model::Vector3(0.0, 0.0, 0.05 * ShippedWbcConfig().kp_swing[2])).norm(), 1e-6);
 }
 
+// A stance foot whose ground gives way under its force (a foam block crushed under a probe's
+// press) moves fast: its leg is braked with the swing damping towards zero foot velocity instead
+// of pushing on into the gap. Below the release speed a stance foot keeps its contact force.
+TEST(WholeBodyControllerTest, AStanceFootFasterThanTheReleaseSpeedIsBrakedNotPushed) {
+  const config::WbcConfig config = ShippedWbcConfig();
+  ASSERT_EQ(config.stance_release_speed_mps, 1.0);
+  for (const double calf_rate : {8.0, 0.5}) {  // rad/s: the foot at about 2 m/s and 0.12 m/s
+    WholeBodyController wbc(Aliengo(), config);
+    estimation::EstimatedState state = StandingState();
+    state.base.v[6 + 2] = calf_rate;  // FR's calf
+    state.qd[2] = calf_rate;
+    const WbcOutput& out = wbc.Update(state, HoldReference(state));
+    model::RobotData data(Aliengo());
+    model::Configuration q{state.base.X_WB, state.q};
+    model::CalcForwardKinematics(Aliengo(), q, &data);
+    model::CalcFootJacobians(Aliengo(), q, &data);
+    const model::Vector18 h =
+        model::CalcNonlinearEffects(Aliengo(), q, state.base.v, model::kGravity_W, &data);
+    const model::Matrix3 J = data.J_WF[0].block<3, 3>(0, 6);
+    const model::Vector3 v_WF = data.J_WF[0] * state.base.v;
+    const model::Vector3 f = J.transpose().inverse() * (out.tau.head<3>() - h.segment<3>(6));
+    if (calf_rate > 1.0) {
+      ASSERT_GT(v_WF.norm(), 1.5);
+      EXPECT_EQ(out.released_stance_feet, 1);
+      // The leg's force on the foot is the damping's, -kd v (kd 20 N s/m on every axis).
+      EXPECT_LT((f + config.kd_swing[0] * v_WF).norm(), 1e-6) << f.transpose();
+    } else {
+      ASSERT_LT(v_WF.norm(), 0.2);
+      EXPECT_EQ(out.released_stance_feet, 0);
+      // Pushing its share of the weight: the foot's force on the ground points down.
+      EXPECT_GT(out.f_WF[0].z(), 20.0);
+      EXPECT_LT(f.z(), -20.0);
+    }
+  }
+}
+
+TEST(WholeBodyControllerTest, RefusesAReleaseSpeedOutOfRange) {
+  for (const double bad : {0.0, -1.0, 11.0, std::nan("")}) {
+    config::WbcConfig config = ShippedWbcConfig();
+    config.stance_release_speed_mps = bad;
+    EXPECT_THROW(WholeBodyController(Aliengo(), config), std::invalid_argument) << bad;
+  }
+}
+
 TEST(WholeBodyControllerTest, TorquesAreClampedToTheEffortLimits) {
   config::WbcConfig config = ShippedWbcConfig();
   config.torque_limit_fraction = 0.1;
