@@ -384,8 +384,9 @@ void ProbingMachine::TakeResponse(const ProbingInput& in, const StrideResponse* 
     const auto l = static_cast<std::size_t>(leg_);
     if (retake_ && retake_attempt_[l] > 0) {
       // A retake has the interrupted turn's stride target, so the same footholds: it goes on
-      // after the one that gave way, as after a collapse under the probe (counted among the
-      // alternatives used; the probe reports show the attempt).
+      // after the one that gave way, as after a collapse under the probe (one more alternative
+      // used: those before it were counted in the turn that tried them; the probe reports show
+      // the attempt).
       const int from = retake_attempt_[l];
       retake_attempt_[l] = -1;
       if (from > num_alternatives_) {
@@ -393,7 +394,7 @@ void ProbingMachine::TakeResponse(const ProbingInput& in, const StrideResponse* 
         return;
       }
       attempt_ = from;
-      alternatives_used_ += static_cast<std::uint64_t>(from);
+      ++alternatives_used_;
       point_ = 0;
       Send(in);
       return;

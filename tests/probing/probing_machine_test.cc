@@ -568,6 +568,9 @@ TEST_F(RetakeTest, ARetakeSkipsEveryFootholdOfTheTurnThatFailed) {
   for (std::size_t i = reports_before; i < log_.reports().size(); ++i) {
     if (log_.reports()[i].leg == kRL) EXPECT_EQ(log_.reports()[i].attempt, 2) << "report " << i;
   }
+  // One alternative in the first turn, one more in the retake (the skipped one is not counted
+  // twice).
+  EXPECT_EQ(rig_.machine().alternatives_used(), 2u);
   EXPECT_NEAR((rig_.machine().safe_footholds()[kRL] - gave_way).x(), 0.075, kContactTolerance);
   EXPECT_TRUE(rig_.machine().walking());
 }
